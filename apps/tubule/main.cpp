@@ -1,0 +1,41 @@
+// tubule: multi-scale procedural animations of microtubule dynamics from measured data.
+#include "commands.h"
+#include "core/error.h"
+#include "core/parallel.h"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <memory>
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "tubule turns measured data about microtubules into multi-scale 3D animations: from a cell full of\n"
+      "microtubules down to single tubulin molecules (Klein et al., IEEE TVCG 2020, and beyond).\n"
+      "Scenes are TOML files; see docs/scene-format.md or `tubule schema`."};
+  app.require_subcommand(1);
+  tubule::cli::GlobalOptions global;
+  app.add_option("--threads", global.threads, "worker threads (0 = all cores); results do not depend on it")
+      ->check(CLI::Range(0, 1024));
+  app.add_flag("-q,--quiet", global.quiet, "print only errors");
+  app.set_version_flag("--version", "tubule 0.1.0");
+
+  tubule::cli::add_validate_command(app, global);
+  tubule::cli::add_export_command(app, global);
+  tubule::cli::add_schema_command(app, global);
+
+  std::unique_ptr<tubule::ThreadLimit> limit;
+  app.parse_complete_callback([&] { limit = std::make_unique<tubule::ThreadLimit>(global.threads); });
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const tubule::InputError& e) {
+    for (const auto& d : e.diagnostics()) fmt::print(stderr, "error: {}\n", d.to_string());
+    return 1;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,35 @@
+# Each layer is its own library; a layer links only the layers below it, so a wrong include fails to link.
+function(tubule_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(tubule_${name} STATIC ${L_SOURCES})
+  add_library(tubule::${name} ALIAS tubule_${name})
+  target_include_directories(tubule_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(tubule_${name} PUBLIC ${L_DEPS} PRIVATE ${L_PRIVATE_DEPS})
+  tubule_set_options(tubule_${name})
+endfunction()
+
+tubule_layer(core
+  SOURCES core/transform.cpp core/noise.cpp core/atomic_file.cpp core/parallel.cpp core/strings.cpp core/error.cpp
+  DEPS glm::glm fmt::fmt TBB::tbb)
+target_compile_definitions(tubule_core PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL)
+
+tubule_layer(anim
+  SOURCES anim/track.cpp anim/timing.cpp anim/frame.cpp
+  DEPS tubule::core)
+
+tubule_layer(assembly
+  SOURCES assembly/assembly.cpp
+  DEPS tubule::anim)
+
+tubule_layer(scene
+  SOURCES scene/scene.cpp scene/scene_io.cpp scene/scene_write.cpp scene/schema_doc.cpp scene/validate.cpp
+  DEPS tubule::assembly
+  PRIVATE_DEPS tomlplusplus::tomlplusplus)
+
+tubule_layer(model
+  SOURCES model/model.cpp
+  DEPS tubule::scene)
+
+tubule_layer(export
+  SOURCES export/instance_csv.cpp
+  DEPS tubule::model)

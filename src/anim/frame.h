@@ -1,0 +1,57 @@
+// A Frame: every instance of a scene at one time, as a structure of arrays (DESIGN.md): transform,
+// template id, phase, nucleotide, velocity and identity (microtubule, protofilament, row, subunit).
+// The model writes it; the renderer and exporters read it.
+#pragma once
+
+#include "core/transform.h"
+
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+namespace tubule {
+
+// Where an instance is in its transition: at i = 0 (free), 0 < i < 1 (in transition: for a microtubule
+// this is the cap) or i = 1 (assembled).
+enum class Phase : std::uint8_t { Free = 0, Cap = 1, Assembled = 2 };
+enum class Nucleotide : std::uint8_t { None = 0, Gtp = 1, Gdp = 2 };
+enum class Subunit : std::uint8_t { None = 0, Alpha = 1, Beta = 2 };
+
+std::string_view phase_name(Phase p);
+std::string_view nucleotide_name(Nucleotide n);
+std::string_view subunit_name(Subunit s);
+
+inline Phase phase_of(float i) { return i <= 0.0f ? Phase::Free : (i >= 1.0f ? Phase::Assembled : Phase::Cap); }
+
+struct Frame {
+  double time_s = 0.0;
+
+  // Transform, SoA.
+  std::vector<float> px, py, pz;      // nm
+  std::vector<float> qw, qx, qy, qz;  // unit quaternion
+  std::vector<float> vx, vy, vz;      // nm/s; empty unless velocities were requested
+  std::vector<std::uint16_t> template_id;
+  std::vector<Phase> phase;
+  std::vector<Nucleotide> nucleotide;
+  // Identity: -1 where it does not apply (e.g. the Fig. 2 spheres).
+  std::vector<std::int32_t> mt, pf, row;
+  std::vector<Subunit> subunit;
+
+  std::size_t size() const { return px.size(); }
+  void resize(std::size_t n, bool with_velocity = false);
+  void reserve(std::size_t n);
+
+  Transform transform(std::size_t k) const { return {{px[k], py[k], pz[k]}, Quat(qw[k], qx[k], qy[k], qz[k])}; }
+  Vec3 position(std::size_t k) const { return {px[k], py[k], pz[k]}; }
+  void set_transform(std::size_t k, const Transform& x) {
+    px[k] = x.position.x;
+    py[k] = x.position.y;
+    pz[k] = x.position.z;
+    qw[k] = x.rotation.w;
+    qx[k] = x.rotation.x;
+    qy[k] = x.rotation.y;
+    qz[k] = x.rotation.z;
+  }
+};
+
+}  // namespace tubule

@@ -1,0 +1,47 @@
+#include "model/model.h"
+
+namespace tubule {
+
+Model build_model(const Scene& scene) {
+  Model model;
+  model.scene = scene;
+  if (scene.assembly) model.assembly = build_assembly(*scene.assembly, static_cast<std::uint64_t>(scene.scene.seed));
+  return model;
+}
+
+namespace {
+
+void evaluate_positions(const Model& model, double t, Frame& out) {
+  out.resize(0);
+  if (model.assembly) evaluate_assembly(*model.assembly, t, out);
+  out.time_s = t;
+}
+
+}  // namespace
+
+void evaluate(const Model& model, double t, Frame& out, const EvaluateOptions& options) {
+  evaluate_positions(model, t, out);
+  if (!options.velocities) return;
+  double h = 0.5 / model.scene.scene.fps;
+  Frame before, after;
+  evaluate_positions(model, t - h, before);
+  evaluate_positions(model, t + h, after);
+  std::size_t n = out.size();
+  out.vx.resize(n);
+  out.vy.resize(n);
+  out.vz.resize(n);
+  auto inv = static_cast<float>(1.0 / (2.0 * h));
+  for (std::size_t k = 0; k < n; ++k) {
+    out.vx[k] = (after.px[k] - before.px[k]) * inv;
+    out.vy[k] = (after.py[k] - before.py[k]) * inv;
+    out.vz[k] = (after.pz[k] - before.pz[k]) * inv;
+  }
+}
+
+Frame evaluate(const Model& model, double t, const EvaluateOptions& options) {
+  Frame f;
+  evaluate(model, t, f, options);
+  return f;
+}
+
+}  // namespace tubule

@@ -1,0 +1,29 @@
+// The model: everything built once from a Scene (the expensive, time-independent part), and
+// evaluate(model, t), a pure and thread-safe function of time that produces a Frame. The GUI, the CLI,
+// the exporters and the renderer all call the same evaluate.
+#pragma once
+
+#include "anim/frame.h"
+#include "assembly/assembly.h"
+#include "scene/scene.h"
+
+#include <optional>
+
+namespace tubule {
+
+struct Model {
+  Scene scene;
+  std::optional<AssemblyModel> assembly;
+};
+
+// The scene must have passed validation (read_scene_* does that).
+Model build_model(const Scene& scene);
+
+struct EvaluateOptions {
+  bool velocities = false;  // fill Frame::v* by a central difference over one frame interval
+};
+
+void evaluate(const Model& model, double t, Frame& out, const EvaluateOptions& options = {});
+Frame evaluate(const Model& model, double t, const EvaluateOptions& options = {});
+
+}  // namespace tubule

@@ -1,0 +1,32 @@
+// The Scene: every parameter of an animation as plain values (STYLE.md principle 2), read from and
+// written back to TOML (scene_io.h). Layers below define their own parameter structs; the scene
+// composes them. Scene keys are the C++ field names with their unit as suffix.
+#pragma once
+
+#include "assembly/assembly.h"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace tubule {
+
+struct SceneSettings {
+  std::int64_t seed = 1;     // keys every random stream: same seed, same animation
+  double fps = 30.0;         // frames per second; frame k is at time k / fps
+  double duration_s = 4.0;   // length of the animation
+  bool operator==(const SceneSettings&) const = default;
+};
+
+struct Scene {
+  SceneSettings scene;
+  std::optional<AssemblyParams> assembly;  // the generic framework demo (paper Fig. 2)
+
+  std::string source;  // file the scene was read from ("" when built in code); not written back
+
+  std::int64_t frame_count() const;             // frames in [0, duration_s]
+  double frame_time(std::int64_t frame) const;  // s
+  bool operator==(const Scene& o) const { return scene == o.scene && assembly == o.assembly; }
+};
+
+}  // namespace tubule
