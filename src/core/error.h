@@ -52,7 +52,7 @@ class InputError : public std::runtime_error {
     const auto& tubule_b_ = (b);                                                                     \
     if (!(tubule_a_ op tubule_b_))                                                                   \
       ::tubule::check_failed(__FILE__, __LINE__,                                                     \
-                             fmt::format("check failed: " #a " " #op " " #b " ({} vs {})", tubule_a_, \
+                             fmt::format("check failed: {} {} {} ({} vs {})", #a, #op, #b, tubule_a_, \
                                          tubule_b_));                                                \
   } while (0)
 
