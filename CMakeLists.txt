@@ -30,6 +30,14 @@ find_package(tomlplusplus 3 CONFIG REQUIRED)
 find_package(CLI11 2 CONFIG REQUIRED)
 find_package(fmt 9 CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
+# molecule and render layers: PDB/mmCIF through header-only gemmi, Embree ray tracing, PNG frames
+find_package(embree 3.13 CONFIG REQUIRED)  # target `embree`
+find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(pegtl CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+find_path(GEMMI_INCLUDE_DIR gemmi/mmread.hpp REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(apps)

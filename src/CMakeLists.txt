@@ -33,3 +33,14 @@ tubule_layer(model
 tubule_layer(export
   SOURCES export/instance_csv.cpp
   DEPS tubule::model)
+
+# gemmi is header-only and slow to compile: only molecule/structure_gemmi.cpp includes it.
+add_library(gemmi_headers INTERFACE)
+target_include_directories(gemmi_headers SYSTEM INTERFACE ${GEMMI_INCLUDE_DIR})
+target_link_libraries(gemmi_headers INTERFACE taocpp::pegtl ZLIB::ZLIB PkgConfig::STB)
+
+tubule_layer(molecule
+  SOURCES molecule/template.cpp molecule/tubulin.cpp molecule/structure_gemmi.cpp
+  DEPS tubule::anim
+  PRIVATE_DEPS gemmi_headers)
+set_source_files_properties(molecule/structure_gemmi.cpp PROPERTIES COMPILE_OPTIONS "-Wno-cpp")
