@@ -54,8 +54,8 @@ Transform SphereState::operator()(std::uint32_t m, double t) const {
 }
 
 Transform PillarTransition::operator()(const Transform& x, std::uint32_t m, float i) const {
-  // Plateau weight: in over the first 15% of the way, out over the last 25%.
-  float w = smoothstep01(i / 0.15f) * smoothstep01((1.0f - i) / 0.25f);
+  // Plateau weight: drawn into the pillar over the first kRampIn of the way, out over the last kRampOut.
+  float w = smoothstep01(i / kRampIn) * smoothstep01((1.0f - i) / kRampOut);
   RandomStream rng(key + m);
   double rr = radius_nm * std::sqrt(rng.uniform());  // uniform over the pillar's disc
   double phi = rng.uniform(0.0, 2.0 * kPi);

@@ -92,6 +92,10 @@ using AssemblyState = std::variant<ScatterState, SphereState>;
 // axis, at a height that rises from below the target to the instance's own height; the weight is a
 // plateau in i that is zero at i = 0 and i = 1, so both keyframes are reached exactly.
 struct PillarTransition {
+  // Fractions of the way spent drawing into the pillar and stepping out of it.
+  static constexpr float kRampIn = 0.4f;
+  static constexpr float kRampOut = 0.2f;
+
   std::vector<float> target_z;  // per instance, nm
   float base_z = 0.0f;          // bottom of the pillar, nm
   float radius_nm = 6.0f;

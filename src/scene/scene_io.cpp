@@ -222,12 +222,16 @@ class Reader {
       }
     }
     Interp interp = Interp::Linear;
+    bool ok = true;
     if (const toml::node* in = t.get("interp")) {
       std::string s = in->value<std::string>().value_or("");
       if (s == "linear") interp = Interp::Linear;
       else if (s == "smooth") interp = Interp::Smooth;
       else if (s == "step") interp = Interp::Step;
-      else return error(*in, fmt::format("'{}.interp' must be \"linear\", \"smooth\" or \"step\"", name));
+      else {
+        error(*in, fmt::format("'{}.interp' must be \"linear\", \"smooth\" or \"step\"", name));
+        ok = false;
+      }
     }
     const toml::node* kn = t.get("keys");
     const toml::array* keys = kn ? kn->as_array() : nullptr;
@@ -236,7 +240,6 @@ class Reader {
                    fmt::format("'{}.keys' must be a non-empty array of [time_s, value] pairs", name));
     }
     std::vector<TrackKey> out;
-    bool ok = true;
     for (const toml::node& e : *keys) {
       const toml::array* pair = e.as_array();
       if (!pair || pair->size() != 2 || !is_number(*pair->get(0)) || !is_number(*pair->get(1))) {
