@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
       "microtubules down to single tubulin molecules (Klein et al., IEEE TVCG 2020, and beyond).\n"
       "Scenes are TOML files; see docs/scene-format.md or `tubule schema`."};
   app.require_subcommand(1);
+  app.fallthrough();  // global options such as --threads may follow the subcommand
   tubule::cli::GlobalOptions global;
   app.add_option("--threads", global.threads, "worker threads (0 = all cores); results do not depend on it")
       ->check(CLI::Range(0, 1024));

@@ -88,10 +88,20 @@ void describe(V& v, AssemblyParams& p) {
   v.table_array({"transition", "", "one transition per pair of consecutive states"}, p.transitions);
 }
 
+}  // namespace tubule
+
+#include "scene/describe_render.h"  // [molecule], [render], [camera]: needs FieldInfo and EnumName above
+
+namespace tubule {
+
 template <class V>
 void describe(V& v, Scene& s) {
   v.table({"scene", "", "global settings"}, s.scene);
   v.optional_table({"assembly", "", "a generic instanced assembly (paper Fig. 2)"}, s.assembly);
+  v.table({"molecule", "", "what the instances look like: built-in tubulin or a PDB/mmCIF structure, levels of detail"},
+          s.molecule);
+  v.table({"render", "", "image, sampling and shading; every effect can be switched off"}, s.render);
+  v.table({"camera", "", "the camera: framed automatically, or a keyframed path"}, s.camera);
 }
 
 }  // namespace tubule

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "assembly/assembly.h"
+#include "scene/render_params.h"
 
 #include <cstdint>
 #include <optional>
@@ -21,12 +22,16 @@ struct SceneSettings {
 struct Scene {
   SceneSettings scene;
   std::optional<AssemblyParams> assembly;  // the generic framework demo (paper Fig. 2)
+  MoleculeParams molecule;  // what the instances look like (render layer)
+  RenderParams render;      // how they are rendered
+  CameraParams camera;      // and seen
 
   std::string source;  // file the scene was read from ("" when built in code); not written back
 
   std::int64_t frame_count() const;             // frames in [0, duration_s]
   double frame_time(std::int64_t frame) const;  // s
-  bool operator==(const Scene& o) const { return scene == o.scene && assembly == o.assembly; }
+  bool operator==(const Scene& o) const { return scene == o.scene && assembly == o.assembly && molecule == o.molecule && render == o.render &&
+                                         camera == o.camera; }
 };
 
 }  // namespace tubule
