@@ -38,6 +38,7 @@ find_package(pegtl CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_path(GEMMI_INCLUDE_DIR gemmi/mmread.hpp REQUIRED)
+find_package(TIFF REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(apps)

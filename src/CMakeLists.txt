@@ -21,9 +21,14 @@ tubule_layer(assembly
   SOURCES assembly/assembly.cpp
   DEPS tubule::anim)
 
+tubule_layer(fiber
+  SOURCES fiber/fiber.cpp
+  DEPS tubule::anim
+  PRIVATE_DEPS TIFF::TIFF)
+
 tubule_layer(scene
   SOURCES scene/scene.cpp scene/scene_io.cpp scene/scene_write.cpp scene/schema_doc.cpp scene/validate.cpp
-  DEPS tubule::assembly
+  DEPS tubule::assembly tubule::fiber
   PRIVATE_DEPS tomlplusplus::tomlplusplus)
 
 tubule_layer(model
