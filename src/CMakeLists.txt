@@ -26,6 +26,10 @@ tubule_layer(fiber
   DEPS tubule::anim
   PRIVATE_DEPS TIFF::TIFF)
 
+tubule_layer(lattice
+  SOURCES lattice/lattice_spec.cpp lattice/lattice.cpp lattice/lattice_place.cpp
+  DEPS tubule::fiber)
+
 tubule_layer(scene
   SOURCES scene/scene.cpp scene/scene_io.cpp scene/scene_write.cpp scene/schema_doc.cpp scene/validate.cpp
   DEPS tubule::assembly tubule::fiber

@@ -1,0 +1,55 @@
+// Laying a microtubule lattice along a Fiber (paper section 5.2): every slot's alpha and beta monomer
+// gets a world transform, optionally bent by the lattice's low-frequency value noise (Fig. 8b), and is
+// written into a Frame as an assembled instance (template 0 = alpha, 1 = beta; docs/architecture.md).
+//
+// Each monomer samples the fiber frame at its own arc length, so along a curved fiber every monomer
+// stays at the lattice radius from the centreline. The noise bends the tube as a whole: at arc length
+// s the cross-section is displaced perpendicular to the fiber by D(s) (two channels of smooth 1D
+// value noise, continuous slope) and turned so that its axis follows the bent centreline s -> D(s);
+// neighbouring monomers move together, so the tube stays closed for curvatures well above the noise's.
+#pragma once
+
+#include "anim/frame.h"
+#include "fiber/fiber.h"
+#include "lattice/lattice.h"
+
+#include <cstdint>
+
+namespace tubule {
+
+// The world frame of a fiber sample: x = normal, y = binormal, z = tangent (right-handed).
+Transform world_from_fiber(const FiberSample& f);
+
+class LatticeNoise {
+ public:
+  LatticeNoise() = default;  // off
+  // key: a random-stream key (Purpose::Lattice); frequency in noise cells per nm of arc length.
+  LatticeNoise(std::uint64_t key, double amplitude_nm, double frequency_per_nm);
+  static LatticeNoise for_microtubule(const LatticeSpec& spec, std::uint64_t seed, std::uint64_t mt);
+
+  bool active() const { return amplitude_nm_ > 0.0 && frequency_per_nm_ > 0.0; }
+  double amplitude_nm() const { return amplitude_nm_; }
+  double frequency_per_nm() const { return frequency_per_nm_; }
+  // The bend at arc length s as a transform in the fiber frame at s: displacement (x, y, 0) and the
+  // turn taking +z onto the bent centreline's tangent. Identity when inactive.
+  Transform at(double s_nm) const;
+  // Largest curvature the noise can add (1/nm): 6 * 2 A f^2 for smoothstep value noise (per channel).
+  double max_curvature_per_nm() const;
+
+ private:
+  std::uint64_t kx_ = 0, ky_ = 0;
+  double amplitude_nm_ = 0.0;
+  double frequency_per_nm_ = 0.0;
+};
+
+// Writes the lattice's 2 * size() monomers into out[first, first + 2 size()) (out must be that large):
+// slot order, alpha then beta. mt is written as the identity; phase Assembled; nucleotide from the
+// lattice (GDP unless in a compaction GTP region). Parallel and deterministic.
+void place_lattice(const MicrotubuleLattice& lattice, const Fiber& fiber, const LatticeNoise& noise, std::int32_t mt,
+                   Frame& out, std::size_t first);
+
+// The world transform of one monomer of a slot.
+Transform place_monomer(const MicrotubuleLattice& lattice, const Fiber& fiber, const LatticeNoise& noise,
+                        std::size_t slot, Subunit which);
+
+}  // namespace tubule
