@@ -53,3 +53,8 @@ tubule_layer(molecule
   DEPS tubule::anim
   PRIVATE_DEPS gemmi_headers)
 set_source_files_properties(molecule/structure_gemmi.cpp PROPERTIES COMPILE_OPTIONS "-Wno-cpp")
+
+tubule_layer(render
+  SOURCES render/camera.cpp render/image.cpp render/video.cpp render/selection.cpp render/library.cpp render/renderer.cpp
+  DEPS tubule::molecule tubule::model
+  PRIVATE_DEPS embree PNG::PNG)

@@ -1,0 +1,192 @@
+// `tubule render [SCENE] -o DIR`: PNG frames (and, with --video, an H.264 MP4 through ffmpeg) of a
+// scene, or of the built-in default scene (scenes/default.toml, embedded at build time). Frames already
+// written are kept and skipped unless --overwrite; every bad input is reported before rendering starts.
+#include "commands.h"
+#include "default_scene.h"
+#include "model/model.h"
+#include "render/library.h"
+#include "render/renderer.h"
+#include "render/video.h"
+#include "scene_loading.h"
+
+#include <fmt/format.h>
+
+#include <unistd.h>
+
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <optional>
+
+namespace tubule::cli {
+namespace {
+
+std::pair<int, int> parse_size(const std::string& s) {
+  auto x = s.find('x');
+  int w = 0, h = 0;
+  if (x == std::string::npos || std::from_chars(s.data(), s.data() + x, w).ec != std::errc() ||
+      std::from_chars(s.data() + x + 1, s.data() + s.size(), h).ec != std::errc() || w < 2 || h < 2 || w > 16384 ||
+      h > 16384)
+    throw InputError({}, fmt::format("--size {}: expected WIDTHxHEIGHT in pixels, e.g. 1280x720 (2 to 16384 each)", s));
+  return {w, h};
+}
+
+std::pair<std::int64_t, std::int64_t> parse_frames(const std::string& s, std::int64_t count) {
+  auto c = s.find(':');
+  std::int64_t a = 0, b = count - 1;
+  bool ok = c != std::string::npos && std::from_chars(s.data(), s.data() + c, a).ec == std::errc() &&
+            std::from_chars(s.data() + c + 1, s.data() + s.size(), b).ec == std::errc();
+  if (!ok) throw InputError({}, fmt::format("--frames {}: expected FIRST:LAST, e.g. 0:239", s));
+  if (a < 0 || b < a || b >= count)
+    throw InputError({}, fmt::format("--frames {}: the scene has frames 0 to {}", s, count - 1));
+  return {a, b};
+}
+
+void check_writable_directory(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw InputError({dir.string()}, fmt::format("cannot create the output directory: {}", ec ? ec.message() : "not a directory"));
+  auto probe = dir / ".tubule-write-test";
+  {
+    std::ofstream out(probe);
+    if (!out) throw InputError({dir.string()}, "the output directory is not writable");
+  }
+  std::filesystem::remove(probe, ec);
+}
+
+Bounds scene_bounds(const Model& model, const Scene& scene, float pad) {
+  Bounds b{Vec3(1e30f), Vec3(-1e30f)};
+  for (double t : {0.0, 0.5 * scene.scene.duration_s, scene.scene.duration_s}) {
+    Frame f = evaluate(model, t);
+    for (std::size_t k = 0; k < f.size(); ++k) b.lo = glm::min(b.lo, f.position(k)), b.hi = glm::max(b.hi, f.position(k));
+  }
+  if (!b.empty()) b.lo -= Vec3(pad), b.hi += Vec3(pad);
+  return b;
+}
+
+std::string clock_text(double s) {
+  auto t = static_cast<long>(std::max(0.0, s) + 0.5);
+  return t >= 3600 ? fmt::format("{}:{:02}:{:02}", t / 3600, t / 60 % 60, t % 60) : fmt::format("{}:{:02}", t / 60, t % 60);
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app, GlobalOptions& global) {
+  struct Opts {
+    std::string scene;
+    std::string out;
+    std::string frames;
+    std::string size;
+    std::optional<int> spp;
+    std::string video;
+    bool overwrite = false;
+    bool stats = false;
+  };
+  auto opts = std::make_shared<Opts>();
+  CLI::App* cmd = app.add_subcommand(
+      "render", "Render a scene to PNG frames (DIR/frame_00000.png, ...) and optionally an H.264 MP4.\n"
+                "Without SCENE, renders the built-in default scene. Frames already in DIR are kept and skipped\n"
+                "unless --overwrite. Example: tubule render scenes/sphere-pillar.toml -o out/pillar --size 640x360 "
+                "--video out/pillar.mp4");
+  cmd->add_option("scene", opts->scene, "scene file (TOML); omit for the built-in default scene");
+  cmd->add_option("-o,--output", opts->out, "output directory for the PNG frames")->required();
+  cmd->add_option("--frames", opts->frames, "FIRST:LAST frame indices, inclusive (default: all)");
+  cmd->add_option("--size", opts->size, "WIDTHxHEIGHT in pixels (default: the scene's render.width/height)");
+  cmd->add_option("--spp", opts->spp, "samples per pixel (default: the scene's render.spp)")->check(CLI::Range(1, 65536));
+  cmd->add_option("--video", opts->video, "also encode the frames to this MP4 file (needs ffmpeg, even size)");
+  cmd->add_flag("--overwrite", opts->overwrite, "render frames again even if their PNG exists");
+  cmd->add_flag("--stats", opts->stats, "print what each frame's acceleration structure holds");
+  cmd->callback([opts, &global] {
+    Scene scene;
+    if (opts->scene.empty()) {
+      SceneReadResult r = read_scene_string(kDefaultSceneToml, "<built-in default scene>");
+      scene = r.scene;
+    } else {
+      scene = load_scene(opts->scene, global);
+    }
+    // Every check before any work.
+    int width = static_cast<int>(scene.render.width), height = static_cast<int>(scene.render.height);
+    if (!opts->size.empty()) std::tie(width, height) = parse_size(opts->size);
+    int spp = opts->spp ? *opts->spp : static_cast<int>(scene.render.spp);
+    std::int64_t count = scene.frame_count();
+    auto [first, last] = opts->frames.empty() ? std::pair<std::int64_t, std::int64_t>{0, count - 1}
+                                              : parse_frames(opts->frames, count);
+    if (!opts->video.empty()) check_video_possible(width, height);
+    std::filesystem::path dir(opts->out);
+    check_writable_directory(dir);
+    (void)render_settings_at(scene, 0.0, 0);  // a bad highlight selection fails here
+    MoleculeLibrary library = build_library(scene);
+
+    Model model = build_model(scene);
+    float pad = 0.0f;
+    for (const auto& t : library.templates) pad = std::max(pad, t.bounding_radius_nm);
+    Bounds bounds = scene.camera.key.empty() ? scene_bounds(model, scene, pad) : Bounds{};
+    Renderer renderer(std::move(library));
+    std::unique_ptr<VideoWriter> video;
+    if (!opts->video.empty()) {
+      std::filesystem::path vp(opts->video);
+      if (vp.has_parent_path()) check_writable_directory(vp.parent_path());
+      video = std::make_unique<VideoWriter>(vp, width, height, scene.scene.fps);
+    }
+    bool tty = isatty(2);
+    auto start = std::chrono::steady_clock::now();
+    std::int64_t done = 0, skipped = 0, total = last - first + 1;
+    Frame frame;
+    for (std::int64_t k = first; k <= last; ++k) {
+      auto path = dir / fmt::format("frame_{:05}.png", k);
+      RgbImage img;
+      std::error_code ec;
+      if (!opts->overwrite && std::filesystem::exists(path, ec)) {
+        ++skipped;
+        if (video) {
+          img = read_png(path);
+          if (img.width != width || img.height != height)
+            throw InputError({path.string()}, fmt::format("this frame is {}x{}, not {}x{}: use --overwrite to render "
+                                                          "it again at the new size",
+                                                          img.width, img.height, width, height));
+        }
+      } else {
+        double t = scene.frame_time(k);
+        RenderSettings s = render_settings_at(scene, t, k);
+        s.width = width;
+        s.height = height;
+        s.spp = spp;
+        EvaluateOptions eo;
+        eo.velocities = s.motion_blur;
+        evaluate(model, t, frame, eo);
+        Camera cam = camera_at(scene.camera, t, bounds, scene.render.depth_of_field);
+        img = renderer.render(frame, cam, s);
+        write_png(path, img);
+        ++done;
+        if (opts->stats) {
+          const RenderStats& st = renderer.stats();
+          fmt::print(stderr, "\nframe {}: {} instances, {} instanced, {} flattened spheres, {} groups ({} rebuilt, {} "
+                             "spheres), {} tube segments, {} culled, built in {:.3f} s\n",
+                     k, st.instances, st.instanced, st.flattened_spheres, st.groups, st.groups_rebuilt, st.group_spheres,
+                     st.tube_segments, st.culled, st.build_s);
+        }
+      }
+      if (video) video->add(img);
+      if (!global.quiet) {
+        double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::int64_t n = k - first + 1;
+        double rate = done > 0 ? static_cast<double>(done) / el : 0.0;
+        double left = rate > 0 ? static_cast<double>(total - n) / rate : 0.0;
+        fmt::print(stderr, "{}frame {}/{}  {:.2f} frames/s  {} left{}", tty ? "\r" : "", n, total, rate, clock_text(left),
+                   tty ? "   " : "\n");
+      }
+    }
+    if (video) video->finish();
+    if (!global.quiet) {
+      double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      fmt::print(stderr, "{}rendered {} frame{} ({} already there, kept) at {}x{}, {} spp in {} to {}{}\n", tty ? "\n" : "",
+                 done, done == 1 ? "" : "s", skipped, width, height, spp, clock_text(el), dir.string(),
+                 video ? fmt::format("; video {}", opts->video) : "");
+    }
+  });
+}
+
+}  // namespace tubule::cli

@@ -1,0 +1,33 @@
+// The camera: pinhole or thin lens (focus distance, aperture radius), either framing the scene
+// automatically or following a keyframed path of position, target, up, field of view, focus and
+// aperture, interpolated by cubic Hermite splines with Catmull-Rom tangents (smooth in time).
+#pragma once
+
+#include "core/math.h"
+#include "scene/render_params.h"
+
+namespace tubule {
+
+struct Bounds {
+  Vec3 lo{0.0f}, hi{0.0f};  // nm
+  bool empty() const { return hi.x < lo.x; }
+};
+
+struct Camera {
+  Vec3 position{0.0f, -100.0f, 0.0f};  // nm
+  Vec3 forward{0.0f, 1.0f, 0.0f};      // unit, towards the target
+  Vec3 right{1.0f, 0.0f, 0.0f};        // unit
+  Vec3 up{0.0f, 0.0f, 1.0f};           // unit, orthogonal to forward and right
+  float fov_y_rad = 0.7f;
+  float focus_nm = 100.0f;
+  float aperture_nm = 0.0f;  // 0 = pinhole
+};
+
+// A camera at `position` looking at `target`. A degenerate up (parallel to the view) is replaced.
+Camera look_at(Vec3 position, Vec3 target, Vec3 up, float fov_y_rad, float focus_nm, float aperture_nm);
+
+// The camera of a scene at time t. `scene_bounds` is used to frame the scene when there are no keys.
+// Depth of field only with lens = thin_lens and `depth_of_field`.
+Camera camera_at(const CameraParams& p, double t, const Bounds& scene_bounds, bool depth_of_field = true);
+
+}  // namespace tubule

@@ -1,0 +1,167 @@
+#include "render/image.h"
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/parallel.h"
+
+#include <png.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace tubule {
+
+void Accumulator::reset(int w, int h) {
+  width = w;
+  height = h;
+  samples = 0;
+  colour.assign(static_cast<std::size_t>(w) * h * 3, 0.0f);
+  emission.assign(static_cast<std::size_t>(w) * h * 3, 0.0f);
+}
+
+namespace {
+
+// Separable Gaussian blur (sigma = radius / 2), clamped at the borders; deterministic.
+void blur(std::vector<float>& img, int w, int h, float radius) {
+  if (radius <= 0.25f) return;
+  float sigma = std::max(0.5f, 0.5f * radius);
+  int r = static_cast<int>(std::ceil(3.0f * sigma));
+  std::vector<float> k(2 * r + 1);
+  float sum = 0.0f;
+  for (int i = -r; i <= r; ++i) sum += k[i + r] = std::exp(-0.5f * i * i / (sigma * sigma));
+  for (float& x : k) x /= sum;
+  std::vector<float> tmp(img.size());
+  parallel_for(static_cast<std::size_t>(h), 8, [&](std::size_t y0, std::size_t y1) {
+    for (std::size_t y = y0; y < y1; ++y)
+      for (int x = 0; x < w; ++x)
+        for (int c = 0; c < 3; ++c) {
+          float a = 0.0f;
+          for (int i = -r; i <= r; ++i) a += k[i + r] * img[(y * w + std::clamp(x + i, 0, w - 1)) * 3 + c];
+          tmp[(y * w + x) * 3 + c] = a;
+        }
+  });
+  parallel_for(static_cast<std::size_t>(h), 8, [&](std::size_t y0, std::size_t y1) {
+    for (std::size_t y = y0; y < y1; ++y)
+      for (int x = 0; x < w; ++x)
+        for (int c = 0; c < 3; ++c) {
+          float a = 0.0f;
+          for (int i = -r; i <= r; ++i)
+            a += k[i + r] * tmp[(static_cast<std::size_t>(std::clamp(static_cast<int>(y) + i, 0, h - 1)) * w + x) * 3 + c];
+          img[(y * w + x) * 3 + c] = a;
+        }
+  });
+}
+
+float tone(float x, ToneMap m) {
+  x = std::max(0.0f, x);
+  switch (m) {
+    case ToneMap::None: return std::min(1.0f, x);
+    case ToneMap::Reinhard: return x / (1.0f + x);
+    case ToneMap::Filmic:  // ACES filmic curve fitted by Narkowicz (2015)
+      return std::clamp(x * (2.51f * x + 0.03f) / (x * (2.43f * x + 0.59f) + 0.14f), 0.0f, 1.0f);
+  }
+  return x;
+}
+
+std::uint8_t srgb8(float x) {
+  x = std::clamp(x, 0.0f, 1.0f);
+  float s = x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;
+  return static_cast<std::uint8_t>(std::lround(s * 255.0f));
+}
+
+}  // namespace
+
+RgbImage finish_image(const Accumulator& acc, const FinishSettings& s) {
+  RgbImage out;
+  out.width = acc.width;
+  out.height = acc.height;
+  std::size_t n = static_cast<std::size_t>(acc.width) * acc.height * 3;
+  out.rgb.resize(n);
+  float inv = acc.samples > 0 ? 1.0f / static_cast<float>(acc.samples) : 0.0f;
+  std::vector<float> glow;
+  if (s.bloom && s.bloom_strength > 0.0f) {
+    glow = acc.emission;
+    for (float& x : glow) x *= inv;
+    blur(glow, acc.width, acc.height, s.bloom_radius_px);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    float x = acc.colour[i] * inv;
+    if (!glow.empty()) x += s.bloom_strength * glow[i];
+    out.rgb[i] = srgb8(tone(x * s.exposure, s.tone_map));
+  }
+  return out;
+}
+
+RgbImage upscale(const RgbImage& img, int width, int height) {
+  RgbImage out;
+  out.width = width;
+  out.height = height;
+  out.rgb.resize(static_cast<std::size_t>(width) * height * 3);
+  for (int y = 0; y < height; ++y) {
+    int sy = std::min(img.height - 1, y * img.height / height);
+    for (int x = 0; x < width; ++x) {
+      int sx = std::min(img.width - 1, x * img.width / width);
+      std::memcpy(&out.rgb[(static_cast<std::size_t>(y) * width + x) * 3],
+                  &img.rgb[(static_cast<std::size_t>(sy) * img.width + sx) * 3], 3);
+    }
+  }
+  return out;
+}
+
+namespace {
+void png_append(png_structp png, png_bytep data, png_size_t length) {
+  static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<const char*>(data), length);
+}
+void png_flush_nothing(png_structp) {}
+
+// Only plain C values live across setjmp here (no C++ destructors to skip on a libpng error).
+bool encode_png_rows(std::string* out, png_bytep* rows, int width, int height) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return false;
+  }
+  png_set_write_fn(png, out, png_append, png_flush_nothing);
+  png_set_compression_level(png, 1);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, PNG_COLOR_TYPE_RGB,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_rows(png, info, rows);
+  png_write_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+
+}  // namespace
+
+std::string encode_png(const RgbImage& img) {
+  std::string out;
+  std::vector<png_bytep> rows(img.height);
+  for (int y = 0; y < img.height; ++y)
+    rows[y] = const_cast<png_bytep>(&img.rgb[static_cast<std::size_t>(y) * img.width * 3]);
+  if (!encode_png_rows(&out, rows.data(), img.width, img.height)) throw std::runtime_error("libpng failed to encode an image");
+  return out;
+}
+
+void write_png(const std::filesystem::path& path, const RgbImage& img) { write_file_atomically(path, encode_png(img)); }
+
+RgbImage read_png(const std::filesystem::path& path) {
+  png_image image;
+  std::memset(&image, 0, sizeof image);
+  image.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&image, path.string().c_str()))
+    throw InputError({path.string()}, fmt::format("cannot read PNG: {}", image.message));
+  image.format = PNG_FORMAT_RGB;
+  RgbImage out;
+  out.width = static_cast<int>(image.width);
+  out.height = static_cast<int>(image.height);
+  out.rgb.resize(PNG_IMAGE_SIZE(image));
+  if (!png_image_finish_read(&image, nullptr, out.rgb.data(), 0, nullptr)) {
+    png_image_free(&image);
+    throw InputError({path.string()}, fmt::format("cannot read PNG: {}", image.message));
+  }
+  return out;
+}
+
+}  // namespace tubule

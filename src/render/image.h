@@ -1,0 +1,48 @@
+// Images: the linear accumulation buffer the tracer adds samples to (colour and the emission of
+// highlighted instances), the finishing steps (bloom, exposure, tone mapping, sRGB), and 8-bit RGB
+// images written to PNG with libpng at compression level 1 (DEPENDENCIES.md: ~15 ms per 720p frame),
+// atomically, and read back (for encoding frames an earlier run already wrote).
+#pragma once
+
+#include "scene/render_params.h"
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace tubule {
+
+struct Accumulator {
+  int width = 0, height = 0;
+  int samples = 0;                // per pixel, so far
+  std::vector<float> colour;      // linear RGB sums, 3 per pixel
+  std::vector<float> emission;    // linear RGB sums of highlighted surfaces (bloom source)
+  void reset(int w, int h);
+};
+
+struct RgbImage {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;  // 3 per pixel, rows top to bottom
+};
+
+struct FinishSettings {
+  bool bloom = true;
+  float bloom_strength = 1.5f;
+  float bloom_radius_px = 6.0f;  // at this image's resolution
+  float exposure = 1.0f;
+  ToneMap tone_map = ToneMap::Filmic;
+};
+
+// Average, add the blurred emission, expose, tone map and encode to sRGB.
+RgbImage finish_image(const Accumulator& acc, const FinishSettings& s);
+
+// Nearest-neighbour enlargement (the progressive viewer's reduced-resolution first pass).
+RgbImage upscale(const RgbImage& img, int width, int height);
+
+// Encodes to PNG (compression level 1). Throws InputError naming the path if it cannot be written.
+std::string encode_png(const RgbImage& img);
+void write_png(const std::filesystem::path& path, const RgbImage& img);
+RgbImage read_png(const std::filesystem::path& path);
+
+}  // namespace tubule

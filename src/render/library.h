@@ -1,0 +1,14 @@
+// The molecule library of a scene, indexed by Frame::template_id (docs/architecture.md): a Fig. 2
+// assembly has one sphere template (id 0); a microtubule scene has alpha (0) and beta (1) tubulin,
+// built in or read from the structure named in [molecule].
+#pragma once
+
+#include "molecule/template.h"
+#include "scene/scene.h"
+
+namespace tubule {
+
+// Throws InputError (naming the scene file and 'molecule.*') for a missing structure or chain.
+MoleculeLibrary build_library(const Scene& scene);
+
+}  // namespace tubule

@@ -1,0 +1,691 @@
+#include "render/renderer.h"
+
+#include "core/error.h"
+#include "core/parallel.h"
+#include "core/random.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <mutex>
+#include <unordered_map>
+
+namespace tubule {
+
+FinishSettings RenderSettings::finish() const {
+  FinishSettings f;
+  f.bloom = bloom && highlight.active;
+  f.bloom_strength = bloom_strength;
+  f.bloom_radius_px = bloom_radius_px * static_cast<float>(height) / 1080.0f;
+  f.exposure = exposure;
+  f.tone_map = tone_map;
+  return f;
+}
+
+RenderSettings render_settings_at(const Scene& scene, double t, std::int64_t frame_index) {
+  const RenderParams& r = scene.render;
+  RenderSettings s;
+  s.width = static_cast<int>(r.width);
+  s.height = static_cast<int>(r.height);
+  s.spp = static_cast<int>(r.spp);
+  s.seed = static_cast<std::uint64_t>(scene.scene.seed);
+  s.frame_index = frame_index;
+  s.ao = r.ao;
+  s.ao_rays = static_cast<int>(r.ao_rays);
+  s.ao_distance_nm = static_cast<float>(r.ao_distance_nm.at(t));
+  s.ao_strength = static_cast<float>(r.ao_strength.at(t));
+  s.fog = r.fog;
+  s.fog_start_nm = static_cast<float>(r.fog_start_nm.at(t));
+  s.fog_density_per_nm = static_cast<float>(r.fog_density_per_um.at(t) * 1e-3);
+  s.motion_blur = r.motion_blur;
+  s.shutter_s = static_cast<float>(r.shutter.at(t) / scene.scene.fps);
+  s.bloom = r.bloom;
+  s.highlight = parse_selection(r.highlight, fmt::format("{}'render.highlight'", scene.source.empty() ? "" : scene.source + ": "));
+  s.bloom_strength = static_cast<float>(r.bloom_strength.at(t));
+  s.bloom_radius_px = static_cast<float>(r.bloom_radius_px.at(t));
+  s.colour_blend_start_nm = static_cast<float>(r.colour_blend_start_nm.at(t));
+  s.colour_blend_end_nm = static_cast<float>(r.colour_blend_end_nm.at(t));
+  s.background = Vec3(static_cast<float>(r.background_r.at(t)), static_cast<float>(r.background_g.at(t)),
+                      static_cast<float>(r.background_b.at(t)));
+  s.exposure = static_cast<float>(r.exposure.at(t));
+  s.tone_map = r.tone_map;
+  const MoleculeParams& m = scene.molecule;
+  s.lod.residues_below_px = static_cast<float>(m.lod_residues_below_px);
+  s.lod.beads_below_px = static_cast<float>(m.lod_beads_below_px);
+  s.lod.blob_below_px = static_cast<float>(m.lod_blob_below_px);
+  s.tube_below_px = static_cast<float>(m.lod_tube_below_px);
+  return s;
+}
+
+Vec3 molecule_colour(Subunit s, Nucleotide n) {
+  switch (s) {
+    case Subunit::Alpha: return {0.90f, 0.30f, 0.50f};  // pink
+    case Subunit::Beta:
+      if (n == Nucleotide::Gtp) return {0.95f, 0.78f, 0.15f};  // yellow
+      if (n == Nucleotide::Gdp) return {0.20f, 0.42f, 0.92f};  // blue
+      return {0.75f, 0.70f, 0.55f};
+    case Subunit::None: break;
+  }
+  return {0.30f, 0.70f, 0.75f};  // a generic molecule (Fig. 2 spheres): teal
+}
+
+Vec3 microtubule_tone(int mt) {
+  if (mt < 0) return molecule_colour(Subunit::None, Nucleotide::None);
+  // Hues spread by the golden ratio, soft saturation, so neighbouring microtubules differ.
+  double h = std::fmod(0.58 + 0.618033988749895 * mt, 1.0) * 6.0, s = 0.45, v = 0.85;
+  int i = static_cast<int>(h);
+  double f = h - i, p = v * (1 - s), q = v * (1 - s * f), u = v * (1 - s * (1 - f));
+  double r = v, g = u, b = p;
+  switch (i % 6) {
+    case 0: r = v, g = u, b = p; break;
+    case 1: r = q, g = v, b = p; break;
+    case 2: r = p, g = v, b = u; break;
+    case 3: r = p, g = q, b = v; break;
+    case 4: r = u, g = p, b = v; break;
+    default: r = v, g = p, b = q; break;
+  }
+  auto lin = [](double c) { return static_cast<float>(std::pow(c, 2.2)); };
+  return {lin(r), lin(g), lin(b)};
+}
+
+namespace {
+
+constexpr int kRowsPerGroup = 32;  // a run of rings cached as one bottom-level scene
+constexpr int kRowsPerBin = 8;     // tube control points: one per 8 rings (~65 nm)
+
+enum class EntryKind : std::uint8_t { Instance, Group, Dynamic, Tube };
+struct Entry {
+  EntryKind kind;
+  std::uint32_t index;  // frame instance (Instance) or group slot (Group)
+};
+
+std::uint64_t mix_hash(std::uint64_t h, std::uint64_t v) { return splitmix64(h ^ (v + 0x9E3779B97F4A7C15ull)); }
+std::uint64_t float_bits(float f) {
+  std::uint32_t u;
+  std::memcpy(&u, &f, 4);
+  return u;
+}
+
+void embree_error(void* /*user*/, RTCError code, const char* str) {
+  if (code == RTC_ERROR_NONE) return;
+  fmt::print(stderr, "embree error {}: {}\n", static_cast<int>(code), str ? str : "");
+}
+
+// 3x4 column-major matrix of a rigid transform, translated by `offset`.
+void transform_matrix(const Frame& f, std::size_t k, Vec3 offset, float* m) {
+  glm::mat3 r = glm::mat3_cast(Quat(f.qw[k], f.qx[k], f.qy[k], f.qz[k]));
+  for (int c = 0; c < 3; ++c)
+    for (int row = 0; row < 3; ++row) m[c * 3 + row] = r[c][row];
+  m[9] = f.px[k] + offset.x;
+  m[10] = f.py[k] + offset.y;
+  m[11] = f.pz[k] + offset.z;
+}
+
+struct Frustum {
+  Vec3 origin;
+  Vec3 n[4];
+  bool outside(Vec3 c, float r) const {
+    for (const Vec3& p : n)
+      if (glm::dot(c - origin, p) < -r) return true;
+    return false;
+  }
+};
+
+Frustum make_frustum(const Camera& cam, float aspect) {
+  float ty = std::tan(0.5f * cam.fov_y_rad), tx = ty * aspect;
+  Frustum f;
+  f.origin = cam.position;
+  f.n[0] = glm::normalize(cam.forward * tx - cam.right);
+  f.n[1] = glm::normalize(cam.forward * tx + cam.right);
+  f.n[2] = glm::normalize(cam.forward * ty - cam.up);
+  f.n[3] = glm::normalize(cam.forward * ty + cam.up);
+  return f;
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  RTCDevice device = nullptr;
+  MoleculeLibrary lib;
+  std::vector<std::array<RTCScene, kLodCount>> templates;  // lazily built
+  float max_radius = 1.0f;
+
+  struct Group {
+    std::uint64_t hash = 0;
+    Lod lod = Lod::Blob;
+    RTCScene scene = nullptr;
+    std::vector<std::uint32_t> owner;  // frame instance of each sphere
+    std::int64_t used = -1;            // set_frame count when last used
+  };
+  std::unordered_map<std::uint64_t, Group> cache;
+  std::int64_t generation = 0;
+
+  // Per frame.
+  RTCScene top = nullptr;
+  const Frame* frame = nullptr;
+  Camera cam;
+  RenderSettings s;
+  std::vector<Entry> entries;
+  std::vector<Group*> groups;  // by Entry::index
+  std::vector<std::uint32_t> dyn_owner, tube_owner;
+  std::vector<int> pf_count;  // by mt
+  RenderStats stats;
+
+  explicit Impl(MoleculeLibrary l) : lib(std::move(l)) {
+    device = rtcNewDevice(nullptr);
+    if (!device) throw std::runtime_error("Embree: cannot create a device (does this CPU support SSE2?)");
+    rtcSetDeviceErrorFunction(device, embree_error, nullptr);
+    templates.resize(lib.templates.size());
+    for (auto& t : templates) t.fill(nullptr);
+    for (const auto& t : lib.templates) max_radius = std::max(max_radius, t.bounding_radius_nm);
+  }
+
+  ~Impl() {
+    if (top) rtcReleaseScene(top);
+    for (auto& [k, g] : cache)
+      if (g.scene) rtcReleaseScene(g.scene);
+    for (auto& t : templates)
+      for (RTCScene sc : t)
+        if (sc) rtcReleaseScene(sc);
+    rtcReleaseDevice(device);
+  }
+
+  // A bottom-level scene of spheres (x, y, z, r per sphere), with a second time step when `xyzr1`.
+  RTCScene sphere_scene(const std::vector<float>& xyzr0, const std::vector<float>* xyzr1, RTCBuildQuality q) {
+    RTCScene sc = rtcNewScene(device);
+    rtcSetSceneBuildQuality(sc, q);
+    std::size_t n = xyzr0.size() / 4;
+    if (n > 0) {
+      RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+      rtcSetGeometryBuildQuality(g, q);
+      int steps = xyzr1 ? 2 : 1;
+      rtcSetGeometryTimeStepCount(g, steps);
+      for (int st = 0; st < steps; ++st) {
+        const std::vector<float>& src = st == 0 ? xyzr0 : *xyzr1;
+        void* buf = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, st, RTC_FORMAT_FLOAT4, 16, n);
+        std::memcpy(buf, src.data(), n * 16);
+      }
+      rtcCommitGeometry(g);
+      rtcAttachGeometry(sc, g);
+      rtcReleaseGeometry(g);
+    }
+    rtcCommitScene(sc);
+    return sc;
+  }
+
+  RTCScene template_scene(std::uint16_t id, Lod lod) {
+    RTCScene& sc = templates[id][static_cast<int>(lod)];
+    if (!sc) {
+      std::vector<float> xyzr;
+      for (const Sphere& p : lib.templates[id].at(lod))
+        xyzr.insert(xyzr.end(), {p.center_nm.x, p.center_nm.y, p.center_nm.z, p.radius_nm});
+      sc = sphere_scene(xyzr, nullptr, RTC_BUILD_QUALITY_HIGH);
+    }
+    return sc;
+  }
+
+  float depth(Vec3 c) const { return glm::dot(c - cam.position, cam.forward); }
+  // Projected diameter (pixels) of a molecule of bounding radius r at depth d.
+  float projected_px(float d, float r) const {
+    if (d <= r) return 1e9f;
+    return r / (d * std::tan(0.5f * cam.fov_y_rad)) * static_cast<float>(s.height);
+  }
+
+  void append_spheres(const Frame& f, std::size_t k, Lod lod, std::vector<float>& out0, std::vector<float>* out1,
+                      std::vector<std::uint32_t>& owner) {
+    const auto& spheres = lib.templates[f.template_id[k]].at(lod);
+    Transform x = f.transform(k);
+    Vec3 half(0.0f);
+    if (out1 && !f.vx.empty()) half = 0.5f * s.shutter_s * Vec3(f.vx[k], f.vy[k], f.vz[k]);
+    for (const Sphere& p : spheres) {
+      Vec3 c = x.apply(p.center_nm);
+      out0.insert(out0.end(), {c.x - half.x, c.y - half.y, c.z - half.z, p.radius_nm});
+      if (out1) out1->insert(out1->end(), {c.x + half.x, c.y + half.y, c.z + half.z, p.radius_nm});
+      owner.push_back(static_cast<std::uint32_t>(k));
+    }
+  }
+
+  void attach_instance(RTCScene blas, const float* m0, const float* m1, Entry e) {
+    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(g, blas);
+    rtcSetGeometryTimeStepCount(g, m1 ? 2 : 1);
+    rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, m0);
+    if (m1) rtcSetGeometryTransform(g, 1, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, m1);
+    rtcCommitGeometry(g);
+    rtcAttachGeometryByID(top, g, static_cast<unsigned>(entries.size()));
+    rtcReleaseGeometry(g);
+    entries.push_back(e);
+  }
+
+  void set_frame(const Frame& f, const Camera& camera, const RenderSettings& settings);
+  void shade_pixel(std::size_t x, std::size_t y, int w, int h, int first, int count, float* colour, float* emission) const;
+  Vec3 base_colour(std::size_t k, float dist, bool tube) const;
+  bool highlighted(std::size_t k) const {
+    return s.highlight.active && s.highlight.matches(*frame, k, frame->mt[k] >= 0 && frame->mt[k] < static_cast<int>(pf_count.size()) ? pf_count[frame->mt[k]] : 0);
+  }
+};
+
+void Renderer::Impl::set_frame(const Frame& f, const Camera& camera, const RenderSettings& settings) {
+  auto start = std::chrono::steady_clock::now();
+  frame = &f;
+  cam = camera;
+  s = settings;
+  ++generation;
+  stats = {};
+  stats.instances = f.size();
+  for (std::uint16_t id : f.template_id) TUBULE_CHECK_LT(static_cast<std::size_t>(id), lib.templates.size());
+  if (top) rtcReleaseScene(top);
+  top = rtcNewScene(device);
+  rtcSetSceneBuildQuality(top, RTC_BUILD_QUALITY_LOW);
+  entries.clear();
+  groups.clear();
+  dyn_owner.clear();
+  tube_owner.clear();
+
+  const std::size_t n = f.size();
+  const bool motion = s.motion_blur && !f.vx.empty() && s.shutter_s > 0.0f;
+  const float aspect = static_cast<float>(s.width) / static_cast<float>(s.height);
+  const Frustum frustum = make_frustum(cam, aspect);
+  const float margin = s.ao_distance_nm + cam.aperture_nm;
+
+  pf_count.clear();
+  for (std::size_t k = 0; k < n; ++k) {
+    int mt = f.mt[k];
+    if (mt < 0) continue;
+    if (static_cast<std::size_t>(mt) >= pf_count.size()) pf_count.resize(mt + 1, 0);
+    pf_count[mt] = std::max(pf_count[mt], f.pf[k] + 1);
+  }
+
+  // 1. Assembled lattice into groups of rows; everything else is dynamic.
+  std::unordered_map<std::uint64_t, std::uint32_t> group_of;
+  struct Members {
+    std::uint64_t key;
+    std::vector<std::uint32_t> k;
+    Vec3 lo{1e30f}, hi{-1e30f};
+  };
+  std::vector<Members> members;
+  std::vector<std::uint32_t> dynamic;
+  std::uint64_t last_key = ~0ull;
+  std::uint32_t last_group = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (f.phase[k] != Phase::Assembled || f.mt[k] < 0 || f.row[k] < 0) {
+      dynamic.push_back(static_cast<std::uint32_t>(k));
+      continue;
+    }
+    std::uint64_t key = (static_cast<std::uint64_t>(f.mt[k]) << 32) | static_cast<std::uint32_t>(f.row[k] / kRowsPerGroup);
+    if (key != last_key) {
+      auto [it, inserted] = group_of.try_emplace(key, static_cast<std::uint32_t>(members.size()));
+      if (inserted) members.push_back({key, {}, Vec3(1e30f), Vec3(-1e30f)});
+      last_key = key;
+      last_group = it->second;
+    }
+    Members& m = members[last_group];
+    m.k.push_back(static_cast<std::uint32_t>(k));
+    Vec3 p = f.position(k);
+    m.lo = glm::min(m.lo, p);
+    m.hi = glm::max(m.hi, p);
+  }
+
+  // 2. Per group: culled, a tube, flattened (cached) or its members instanced one by one.
+  std::vector<std::uint32_t> close;  // instances that choose their own level
+  std::vector<std::pair<Members*, Lod>> flat;
+  std::vector<Members*> tubes;
+  for (Members& m : members) {
+    Vec3 c = 0.5f * (m.lo + m.hi);
+    float r = 0.5f * glm::length(m.hi - m.lo) + max_radius;
+    if (frustum.outside(c, r + margin)) {
+      stats.culled += m.k.size();
+      continue;
+    }
+    float px = projected_px(std::max(depth(c) - r, 1e-3f), max_radius);
+    if (px < s.tube_below_px) {
+      tubes.push_back(&m);
+      continue;
+    }
+    Lod lod = choose_lod(px, s.lod);
+    if (lod == Lod::Blob || lod == Lod::Beads) {
+      flat.push_back({&m, lod});
+    } else {
+      close.insert(close.end(), m.k.begin(), m.k.end());
+    }
+  }
+  close.insert(close.end(), dynamic.begin(), dynamic.end());
+
+  // Cached groups: content hash over member ids, transforms and templates.
+  std::vector<Group*> rebuild;
+  std::vector<const Members*> rebuild_members;
+  for (auto& [m, lod] : flat) {
+    std::uint64_t h = mix_hash(static_cast<std::uint64_t>(lod), m->k.size());
+    for (std::uint32_t k : m->k) {
+      h = mix_hash(h, k);
+      h = mix_hash(h, float_bits(f.px[k]) | (float_bits(f.py[k]) << 32));
+      h = mix_hash(h, float_bits(f.pz[k]) | (float_bits(f.qw[k]) << 32));
+      h = mix_hash(h, float_bits(f.qx[k]) | (float_bits(f.qy[k]) << 32));
+      h = mix_hash(h, float_bits(f.qz[k]) | (static_cast<std::uint64_t>(f.template_id[k]) << 32));
+    }
+    Group& g = cache[m->key];
+    g.used = generation;
+    if (!g.scene || g.hash != h) {
+      g.hash = h;
+      g.lod = lod;
+      rebuild.push_back(&g);
+      rebuild_members.push_back(m);
+    }
+    groups.push_back(&g);
+  }
+  parallel_for(rebuild.size(), 1, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      Group& g = *rebuild[i];
+      std::vector<float> xyzr;
+      g.owner.clear();
+      for (std::uint32_t k : rebuild_members[i]->k) append_spheres(f, k, g.lod, xyzr, nullptr, g.owner);
+      if (g.scene) rtcReleaseScene(g.scene);
+      g.scene = sphere_scene(xyzr, nullptr, RTC_BUILD_QUALITY_MEDIUM);
+    }
+  });
+  stats.groups = groups.size();
+  stats.groups_rebuilt = rebuild.size();
+  static const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    attach_instance(groups[i]->scene, identity, nullptr, {EntryKind::Group, static_cast<std::uint32_t>(i)});
+    stats.group_spheres += groups[i]->owner.size();
+  }
+  for (auto it = cache.begin(); it != cache.end();) {  // forget groups not seen this frame
+    if (it->second.used != generation) {
+      if (it->second.scene) rtcReleaseScene(it->second.scene);
+      it = cache.erase(it);
+    } else {
+      ++it;
+    }
+  }
+
+  // 3. Tubes through the centroids of runs of rings.
+  if (!tubes.empty()) {
+    std::vector<float> xyzr;
+    std::vector<std::uint32_t> index;
+    float blob = 0.0f;
+    for (const auto& t : lib.templates) blob = std::max(blob, t.at(Lod::Blob)[0].radius_nm);
+    for (Members* m : tubes) {
+      int row0 = static_cast<int>(m->key & 0xffffffffu) * kRowsPerGroup;
+      constexpr int bins = kRowsPerGroup / kRowsPerBin;
+      DVec3 sum[bins];
+      int cnt[bins] = {};
+      for (auto& v : sum) v = DVec3(0.0);
+      for (std::uint32_t k : m->k) {
+        int b = std::clamp((f.row[k] - row0) / kRowsPerBin, 0, bins - 1);
+        sum[b] += DVec3(f.position(k));
+        ++cnt[b];
+      }
+      std::vector<Vec3> pts;
+      for (int b = 0; b < bins; ++b)
+        if (cnt[b]) pts.push_back(Vec3(sum[b] / static_cast<double>(cnt[b])));
+      Vec3 axis = pts.size() > 1 ? glm::normalize(pts.back() - pts.front() + Vec3(1e-9f)) : Vec3(0, 0, 1);
+      double rsum = 0.0;
+      for (std::uint32_t k : m->k) {
+        Vec3 d = f.position(k) - pts.front();
+        rsum += glm::length(d - glm::dot(d, axis) * axis);
+      }
+      float radius = static_cast<float>(rsum / static_cast<double>(m->k.size())) + 0.8f * blob;
+      if (pts.size() > 1) {  // extend half a bin at both ends so neighbouring groups meet
+        Vec3 step = (pts.back() - pts.front()) / static_cast<float>(pts.size() - 1);
+        pts.insert(pts.begin(), pts.front() - 0.5f * step);
+        pts.push_back(pts.back() + 0.5f * step);
+      } else {
+        pts.push_back(pts.front() + axis * 1e-3f);
+      }
+      std::uint32_t base = static_cast<std::uint32_t>(xyzr.size() / 4);
+      for (const Vec3& p : pts) xyzr.insert(xyzr.end(), {p.x, p.y, p.z, radius});
+      for (std::uint32_t i = 0; i + 1 < pts.size(); ++i) {
+        index.push_back(base + i);
+        tube_owner.push_back(m->k.front());
+      }
+    }
+    RTCScene sc = rtcNewScene(device);
+    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
+    void* vb = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 16, xyzr.size() / 4);
+    std::memcpy(vb, xyzr.data(), xyzr.size() * sizeof(float));
+    void* ib = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, 4, index.size());
+    std::memcpy(ib, index.data(), index.size() * 4);
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(sc, g);
+    rtcReleaseGeometry(g);
+    rtcCommitScene(sc);
+    attach_instance(sc, identity, nullptr, {EntryKind::Tube, 0});
+    rtcReleaseScene(sc);  // the instance keeps it alive
+    stats.tube_segments = index.size();
+  }
+
+  // 4. Molecules that choose their own level: close ones instanced, others flattened (with motion).
+  std::vector<float> d0, d1;
+  for (std::uint32_t k : close) {
+    Vec3 p = f.position(k);
+    float r = lib.templates[f.template_id[k]].bounding_radius_nm;
+    float blur = motion ? 0.5f * s.shutter_s * glm::length(Vec3(f.vx[k], f.vy[k], f.vz[k])) : 0.0f;
+    if (frustum.outside(p, r + margin + blur)) {
+      ++stats.culled;
+      continue;
+    }
+    Lod lod = choose_lod(projected_px(depth(p), r), s.lod);
+    if (lod == Lod::Atoms || lod == Lod::Residues) {
+      float m0[12], m1[12];
+      Vec3 half = motion ? 0.5f * s.shutter_s * Vec3(f.vx[k], f.vy[k], f.vz[k]) : Vec3(0.0f);
+      transform_matrix(f, k, -half, m0);
+      transform_matrix(f, k, half, m1);
+      attach_instance(template_scene(f.template_id[k], lod), m0, motion ? m1 : nullptr, {EntryKind::Instance, k});
+      ++stats.instanced;
+    } else {
+      append_spheres(f, k, lod, d0, motion ? &d1 : nullptr, dyn_owner);
+    }
+  }
+  if (!d0.empty()) {
+    RTCScene sc = sphere_scene(d0, motion ? &d1 : nullptr, RTC_BUILD_QUALITY_LOW);
+    attach_instance(sc, identity, nullptr, {EntryKind::Dynamic, 0});
+    rtcReleaseScene(sc);
+  }
+  stats.flattened_spheres = dyn_owner.size();
+  rtcCommitScene(top);
+  stats.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+Vec3 Renderer::Impl::base_colour(std::size_t k, float dist, bool tube) const {
+  const Frame& f = *frame;
+  Vec3 close = molecule_colour(f.subunit[k], f.nucleotide[k]);
+  if (f.mt[k] < 0) return close;
+  float span = std::max(1e-3f, s.colour_blend_end_nm - s.colour_blend_start_nm);
+  float b = tube ? 1.0f : smoothstep01((dist - s.colour_blend_start_nm) / span);
+  return glm::mix(close, microtubule_tone(f.mt[k]), b);
+}
+
+void Renderer::Impl::shade_pixel(std::size_t x, std::size_t y, int w, int h, int first, int count, float* colour,
+                                 float* emission) const {
+  const Frame& f = *frame;
+  const float ty = std::tan(0.5f * cam.fov_y_rad), tx = ty * static_cast<float>(w) / static_cast<float>(h);
+  const Vec3 light = glm::normalize(0.7f * cam.up - 0.45f * cam.right - 0.55f * cam.forward);
+  const std::uint64_t pixel = y * static_cast<std::size_t>(w) + x;
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  Vec3 sum_c(0.0f), sum_e(0.0f);
+  for (int si = first; si < first + count; ++si) {
+    RandomStream rng(s.seed, static_cast<std::uint64_t>(s.frame_index), pixel * 65536u + static_cast<std::uint64_t>(si),
+                     Purpose::Render);
+    float jx = static_cast<float>(rng.uniform()), jy = static_cast<float>(rng.uniform());
+    float ndc_x = (2.0f * (static_cast<float>(x) + jx) / static_cast<float>(w) - 1.0f) * tx;
+    float ndc_y = (1.0f - 2.0f * (static_cast<float>(y) + jy) / static_cast<float>(h)) * ty;
+    Vec3 dir = glm::normalize(cam.forward + ndc_x * cam.right + ndc_y * cam.up);
+    Vec3 org = cam.position;
+    double lu = rng.uniform(), lv = rng.uniform();
+    if (cam.aperture_nm > 0.0f) {
+      Vec3 focus = org + dir * (cam.focus_nm / glm::dot(dir, cam.forward));
+      float r = cam.aperture_nm * static_cast<float>(std::sqrt(lu)), phi = static_cast<float>(2.0 * kPi * lv);
+      org += r * (std::cos(phi) * cam.right + std::sin(phi) * cam.up);
+      dir = glm::normalize(focus - org);
+    }
+    float time = static_cast<float>(rng.uniform());
+    RTCRayHit rh;
+    rh.ray.org_x = org.x, rh.ray.org_y = org.y, rh.ray.org_z = org.z;
+    rh.ray.dir_x = dir.x, rh.ray.dir_y = dir.y, rh.ray.dir_z = dir.z;
+    rh.ray.tnear = 0.0f;
+    rh.ray.tfar = std::numeric_limits<float>::infinity();
+    rh.ray.time = time;
+    rh.ray.mask = 0xffffffffu;
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(top, &ctx, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+      sum_c += s.background;
+      continue;
+    }
+    const Entry& e = entries[rh.hit.instID[0]];
+    std::size_t k = 0;
+    Vec3 n(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+    switch (e.kind) {
+      case EntryKind::Instance:
+        k = e.index;
+        n = Quat(f.qw[k], f.qx[k], f.qy[k], f.qz[k]) * n;
+        break;
+      case EntryKind::Group: k = groups[e.index]->owner[rh.hit.primID]; break;
+      case EntryKind::Dynamic: k = dyn_owner[rh.hit.primID]; break;
+      case EntryKind::Tube: k = tube_owner[rh.hit.primID]; break;
+    }
+    n = glm::length(n) > 0.0f ? glm::normalize(n) : -dir;
+    if (glm::dot(n, dir) > 0.0f) n = -n;
+    float dist = rh.ray.tfar;
+    Vec3 p = org + dir * dist;
+    Vec3 base = base_colour(k, dist, e.kind == EntryKind::Tube);
+    float ao = 1.0f;
+    if (s.ao && s.ao_strength > 0.0f) {
+      Vec3 t1 = std::abs(n.x) < 0.9f ? glm::normalize(glm::cross(n, Vec3(1, 0, 0))) : glm::normalize(glm::cross(n, Vec3(0, 1, 0)));
+      Vec3 t2 = glm::cross(n, t1);
+      int occluded = 0;
+      float eps = 1e-4f * dist + 1e-3f;
+      for (int a = 0; a < s.ao_rays; ++a) {
+        // Cosine-weighted direction about the normal.
+        float u1 = static_cast<float>(rng.uniform()), u2 = static_cast<float>(rng.uniform());
+        float rr = std::sqrt(u1), ph = static_cast<float>(2.0 * kPi) * u2;
+        Vec3 d = rr * std::cos(ph) * t1 + rr * std::sin(ph) * t2 + std::sqrt(std::max(0.0f, 1.0f - u1)) * n;
+        RTCRay ray;
+        Vec3 o = p + n * eps;
+        ray.org_x = o.x, ray.org_y = o.y, ray.org_z = o.z;
+        ray.dir_x = d.x, ray.dir_y = d.y, ray.dir_z = d.z;
+        ray.tnear = 0.0f;
+        ray.tfar = s.ao_distance_nm;
+        ray.time = time;
+        ray.mask = 0xffffffffu;
+        ray.id = 0;
+        ray.flags = 0;
+        rtcOccluded1(top, &ctx, &ray);
+        if (ray.tfar < 0.0f) ++occluded;
+      }
+      ao = 1.0f - s.ao_strength * static_cast<float>(occluded) / static_cast<float>(s.ao_rays);
+    }
+    float diffuse = std::max(0.0f, glm::dot(n, light));
+    Vec3 c = base * (0.30f * ao + 0.85f * diffuse * (0.35f + 0.65f * ao));
+    Vec3 glow(0.0f);
+    if (highlighted(k)) {
+      glow = base;
+      c += 0.25f * base;
+    }
+    if (s.fog && s.fog_density_per_nm > 0.0f) {
+      float beyond = std::max(0.0f, dist - cam.focus_nm - s.fog_start_nm);
+      float keep = std::exp(-s.fog_density_per_nm * beyond);
+      c = glm::mix(s.background, c, keep);
+      glow *= keep;
+    }
+    sum_c += c;
+    sum_e += glow;
+  }
+  for (int i = 0; i < 3; ++i) colour[i] += sum_c[i], emission[i] += sum_e[i];
+}
+
+Renderer::Renderer(MoleculeLibrary library) : impl_(std::make_unique<Impl>(std::move(library))) {}
+Renderer::~Renderer() = default;
+
+void Renderer::set_frame(const Frame& frame, const Camera& camera, const RenderSettings& settings) {
+  impl_->set_frame(frame, camera, settings);
+}
+
+void Renderer::add_samples(Accumulator& acc, int count) const {
+  TUBULE_CHECK(impl_->top != nullptr);
+  int w = acc.width, h = acc.height, first = acc.samples;
+  parallel_for(static_cast<std::size_t>(h), 1, [&](std::size_t y0, std::size_t y1) {
+    for (std::size_t y = y0; y < y1; ++y)
+      for (std::size_t x = 0; x < static_cast<std::size_t>(w); ++x) {
+        std::size_t i = (y * w + x) * 3;
+        impl_->shade_pixel(x, y, w, h, first, count, &acc.colour[i], &acc.emission[i]);
+      }
+  });
+  acc.samples += count;
+}
+
+RgbImage Renderer::render(const Frame& frame, const Camera& camera, const RenderSettings& settings) {
+  set_frame(frame, camera, settings);
+  Accumulator acc;
+  acc.reset(settings.width, settings.height);
+  add_samples(acc, settings.spp);
+  return finish_image(acc, settings.finish());
+}
+
+const RenderStats& Renderer::stats() const { return impl_->stats; }
+const MoleculeLibrary& Renderer::library() const { return impl_->lib; }
+
+std::int64_t Renderer::pick(int x, int y, int width, int height) const {
+  const Camera& cam = impl_->cam;
+  float ty = std::tan(0.5f * cam.fov_y_rad), tx = ty * static_cast<float>(width) / static_cast<float>(height);
+  float ndc_x = (2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(width) - 1.0f) * tx;
+  float ndc_y = (1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(height)) * ty;
+  Vec3 dir = glm::normalize(cam.forward + ndc_x * cam.right + ndc_y * cam.up);
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh;
+  rh.ray.org_x = cam.position.x, rh.ray.org_y = cam.position.y, rh.ray.org_z = cam.position.z;
+  rh.ray.dir_x = dir.x, rh.ray.dir_y = dir.y, rh.ray.dir_z = dir.z;
+  rh.ray.tnear = 0.0f;
+  rh.ray.tfar = std::numeric_limits<float>::infinity();
+  rh.ray.time = 0.5f;
+  rh.ray.mask = 0xffffffffu;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->top, &ctx, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return -1;
+  const Entry& e = impl_->entries[rh.hit.instID[0]];
+  switch (e.kind) {
+    case EntryKind::Instance: return e.index;
+    case EntryKind::Group: return impl_->groups[e.index]->owner[rh.hit.primID];
+    case EntryKind::Dynamic: return impl_->dyn_owner[rh.hit.primID];
+    case EntryKind::Tube: return impl_->tube_owner[rh.hit.primID];
+  }
+  return -1;
+}
+
+ProgressiveRender::ProgressiveRender(Renderer& renderer, int width, int height, int reduce)
+    : renderer_(renderer), width_(width), height_(height), reduce_(std::max(1, reduce)) {}
+
+void ProgressiveRender::restart() { steps_ = 0; }
+
+RgbImage ProgressiveRender::step(const RenderSettings& settings) {
+  RenderSettings s = settings;
+  if (steps_ == 0 && reduce_ > 1) {
+    Accumulator small;
+    small.reset(std::max(1, width_ / reduce_), std::max(1, height_ / reduce_));
+    s.height = small.height;
+    renderer_.add_samples(small, 1);
+    ++steps_;
+    acc_.reset(width_, height_);
+    return upscale(finish_image(small, s.finish()), width_, height_);
+  }
+  if (steps_ == 0) acc_.reset(width_, height_);
+  renderer_.add_samples(acc_, 1);
+  ++steps_;
+  s.height = height_;
+  return finish_image(acc_, s.finish());
+}
+
+}  // namespace tubule

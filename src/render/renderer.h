@@ -1,0 +1,111 @@
+// The ray tracer (Embree 3.13, CPU). One bottom-level scene per molecule template and level of
+// detail, instanced for molecules seen close up; molecules further away are flattened into sphere
+// geometry: fully assembled microtubule stretches (groups of rows) are cached and rebuilt only when
+// their content changes, the dynamic ends and free tubulin are rebuilt every frame, and assembled
+// stretches too small to resolve become a tube (round linear curve) through their ring centroids.
+// Embree in Debian supports one level of instancing, so groups are bottom-level scenes of their own.
+//
+// Shading: ray-traced ambient occlusion, a key light, distance fog, thin-lens depth of field, motion
+// blur from the instances' velocities over the shutter interval, emission for bloom on highlighted
+// instances, multi-scale colouring. Every sample of pixel p is drawn from the stream
+// (seed, frame, p * 65536 + sample, Purpose::Render), so the image does not depend on the thread count
+// and samples can be added progressively.
+#pragma once
+
+#include "anim/frame.h"
+#include "molecule/template.h"
+#include "render/camera.h"
+#include "render/image.h"
+#include "render/selection.h"
+#include "scene/scene.h"
+
+#include <memory>
+
+namespace tubule {
+
+struct RenderSettings {
+  int width = 320, height = 180, spp = 4;
+  std::uint64_t seed = 1;
+  std::int64_t frame_index = 0;
+  bool ao = true;
+  int ao_rays = 1;
+  float ao_distance_nm = 10.0f, ao_strength = 0.85f;
+  bool fog = true;
+  float fog_start_nm = 0.0f, fog_density_per_nm = 0.15e-3f;
+  bool motion_blur = true;
+  float shutter_s = 0.0f;  // open time in seconds
+  bool bloom = true;
+  Selection highlight;
+  float bloom_strength = 1.5f, bloom_radius_px = 6.0f;  // radius at 1080 lines
+  float colour_blend_start_nm = 2000.0f, colour_blend_end_nm = 8000.0f;
+  Vec3 background{0.015f, 0.02f, 0.035f};
+  float exposure = 1.0f;
+  ToneMap tone_map = ToneMap::Filmic;
+  LodThresholds lod;
+  float tube_below_px = 1.5f;
+  FinishSettings finish() const;
+};
+
+// The scene's [render] and [molecule] values at time t. Throws InputError for a bad highlight.
+RenderSettings render_settings_at(const Scene& scene, double t, std::int64_t frame_index);
+
+struct RenderStats {
+  std::size_t instances = 0;           // in the frame
+  std::size_t instanced = 0;           // drawn as Embree instances of a template (close up)
+  std::size_t flattened_spheres = 0;   // spheres of molecules rebuilt this frame
+  std::size_t groups = 0, groups_rebuilt = 0, group_spheres = 0;
+  std::size_t tube_segments = 0;
+  std::size_t culled = 0;
+  double build_s = 0.0;
+};
+
+// Linear-light colours of the close-up scheme (Klein 2020, section 6: alpha pink, GTP-beta yellow,
+// GDP-beta blue) and the tone of a microtubule seen from afar.
+Vec3 molecule_colour(Subunit s, Nucleotide n);
+Vec3 microtubule_tone(int mt);
+
+class Renderer {
+ public:
+  explicit Renderer(MoleculeLibrary library);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Builds the acceleration structures of a frame, seen by `camera` (level of detail and culling
+  // depend on it). `frame` must stay alive and unchanged until the next set_frame.
+  void set_frame(const Frame& frame, const Camera& camera, const RenderSettings& settings);
+  // Adds `count` samples per pixel, numbered from acc.samples on. acc must be sized width x height
+  // (any size: the progressive viewer renders a reduced size first).
+  void add_samples(Accumulator& acc, int count) const;
+  // set_frame, settings.spp samples, finish.
+  RgbImage render(const Frame& frame, const Camera& camera, const RenderSettings& settings);
+
+  const RenderStats& stats() const;
+  const MoleculeLibrary& library() const;
+  // For tests: the frame instance seen through the centre of pixel (x, y) of a width x height image
+  // (time 0.5, pinhole), or -1 for the background.
+  std::int64_t pick(int x, int y, int width, int height) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Progressive rendering for the interactive viewer: step 0 renders 1 sample per pixel at
+// 1/`reduce` of the resolution (enlarged); every later step adds 1 sample at full resolution.
+class ProgressiveRender {
+ public:
+  ProgressiveRender(Renderer& renderer, int width, int height, int reduce = 2);
+  // Call after Renderer::set_frame (starts again from step 0).
+  void restart();
+  RgbImage step(const RenderSettings& settings);
+  int steps() const { return steps_; }
+
+ private:
+  Renderer& renderer_;
+  int width_, height_, reduce_;
+  int steps_ = 0;
+  Accumulator acc_;
+};
+
+}  // namespace tubule

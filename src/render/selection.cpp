@@ -1,0 +1,67 @@
+#include "render/selection.h"
+
+#include "core/error.h"
+#include "core/strings.h"
+
+#include <cctype>
+#include <charconv>
+#include <sstream>
+#include <vector>
+
+namespace tubule {
+
+bool Selection::matches(const Frame& f, std::size_t k, int pf_count) const {
+  if (!active) return false;
+  if (subunit && f.subunit[k] != *subunit) return false;
+  if (nucleotide && f.nucleotide[k] != *nucleotide) return false;
+  if (phase && f.phase[k] != *phase) return false;
+  if (pf >= 0 && f.pf[k] != pf) return false;
+  if (mt >= 0 && f.mt[k] != mt) return false;
+  if (row >= 0 && f.row[k] != row) return false;
+  if (seam && !(f.pf[k] >= 0 && (f.pf[k] == 0 || f.pf[k] == pf_count - 1))) return false;
+  return true;
+}
+
+Selection parse_selection(const std::string& text, const std::string& where) {
+  Selection s;
+  std::vector<std::string> words;
+  std::istringstream in(text);
+  for (std::string w; in >> w;) {
+    for (char& c : w) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    words.push_back(w);
+  }
+  auto fail = [&](const std::string& msg) {
+    return InputError({}, fmt::format("{}{}", where.empty() ? "" : where + ": ", msg));
+  };
+  static const std::vector<std::string> known = {"alpha", "beta", "gtp", "gdp", "free", "cap", "assembled",
+                                                 "seam", "protofilament", "pf", "mt", "row"};
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    const std::string& w = words[i];
+    s.active = true;
+    if (w == "alpha") s.subunit = Subunit::Alpha;
+    else if (w == "beta") s.subunit = Subunit::Beta;
+    else if (w == "gtp") s.nucleotide = Nucleotide::Gtp;
+    else if (w == "gdp") s.nucleotide = Nucleotide::Gdp;
+    else if (w == "free") s.phase = Phase::Free;
+    else if (w == "cap") s.phase = Phase::Cap;
+    else if (w == "assembled") s.phase = Phase::Assembled;
+    else if (w == "seam") s.seam = true;
+    else if (w == "protofilament" || w == "pf" || w == "mt" || w == "row") {
+      int value = -1;
+      if (i + 1 >= words.size() ||
+          std::from_chars(words[i + 1].data(), words[i + 1].data() + words[i + 1].size(), value).ec != std::errc() ||
+          value < 0)
+        throw fail(fmt::format("selection \"{}\": '{}' needs a number after it (e.g. \"{} 3\")", text, w, w));
+      ++i;
+      (w == "mt" ? s.mt : w == "row" ? s.row : s.pf) = value;
+    } else {
+      std::string hint = closest_match(w, known);
+      throw fail(fmt::format("selection \"{}\": unknown word '{}'{}; use alpha, beta, gtp, gdp, free, cap, assembled, "
+                             "seam, protofilament N, mt N, row N",
+                             text, w, hint.empty() ? "" : fmt::format(" (did you mean '{}'?)", hint)));
+    }
+  }
+  return s;
+}
+
+}  // namespace tubule
