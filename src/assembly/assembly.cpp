@@ -22,32 +22,53 @@ Quat rotation_from_vector(const Vec3& r) {
 
 }  // namespace
 
+ScatterState::ScatterState(ScatterStateParams params, std::uint64_t seed_, std::uint64_t object_, std::uint32_t count)
+    : p(std::move(params)), seed(seed_), object(object_) {
+  auto b = std::make_shared<std::vector<Transform>>(count);
+  for (std::uint32_t m = 0; m < count; ++m) {
+    RandomStream rng(seed, object, m, Purpose::Scatter);
+    Vec3 u(static_cast<float>(rng.uniform(-1.0, 1.0)), static_cast<float>(rng.uniform(-1.0, 1.0)),
+           static_cast<float>(rng.uniform(-1.0, 1.0)));
+    (*b)[m] = {u, rng.rotation()};
+  }
+  base = std::move(b);
+}
+
 Transform ScatterState::operator()(std::uint32_t m, double t) const {
-  RandomStream rng(seed, object, m, Purpose::Scatter);
-  double e = p.extent_nm.at(t);
-  Vec3 base(static_cast<float>(rng.uniform(-e, e)), static_cast<float>(rng.uniform(-e, e)),
-            static_cast<float>(rng.uniform(-e, e)));
-  Quat rot = rng.rotation();
+  const Transform& b = (*base)[m];
+  Vec3 position = static_cast<float>(p.extent_nm.at(t)) * b.position;
+  Quat rot = b.rotation;
+  double amp = p.brownian_nm.at(t);
+  double tumble = deg_to_rad(p.tumble_deg.at(t));
+  if (amp == 0.0 && tumble == 0.0) return {position, rot};
   std::uint64_t key = stream_key(seed, object, m, Purpose::Brownian);
   // Noise phase is the integral of the frequency, so a keyframed frequency never runs time backwards.
   double phase = p.brownian_hz.integral_to(std::max(0.0, t));
-  double amp = p.brownian_nm.at(t);
-  if (amp != 0.0) base += static_cast<float>(amp) * vector_noise_1d(key, phase);
-  double tumble = deg_to_rad(p.tumble_deg.at(t));
+  if (amp != 0.0) position += static_cast<float>(amp) * vector_noise_1d(key, phase);
   if (tumble != 0.0) rot = rotation_from_vector(static_cast<float>(tumble) * vector_noise_1d(splitmix64(key), phase)) * rot;
-  return {base, rot};
+  return {position, rot};
+}
+
+SphereState::SphereState(SphereStateParams params, std::uint32_t count) : p(std::move(params)) {
+  auto u = std::make_shared<std::vector<Transform>>(count);
+  for (std::uint32_t m = 0; m < count; ++m) {
+    double z = 1.0 - (2.0 * m + 1.0) / static_cast<double>(count);
+    double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    double phi = kGoldenAngle * m;
+    Vec3 n(static_cast<float>(r * std::cos(phi)), static_cast<float>(r * std::sin(phi)), static_cast<float>(z));
+    (*u)[m] = {n, rotation_between(Vec3(0, 0, 1), n)};
+  }
+  unit = std::move(u);
 }
 
 Transform SphereState::rest(std::uint32_t m, double radius) const {
-  double z = 1.0 - (2.0 * m + 1.0) / static_cast<double>(count);
-  double r = std::sqrt(std::max(0.0, 1.0 - z * z));
-  double phi = kGoldenAngle * m;
-  Vec3 n(static_cast<float>(r * std::cos(phi)), static_cast<float>(r * std::sin(phi)), static_cast<float>(z));
-  return {static_cast<float>(radius) * n, rotation_between(Vec3(0, 0, 1), n)};
+  const Transform& u = (*unit)[m];
+  return {static_cast<float>(radius) * u.position, u.rotation};
 }
 
 Transform SphereState::operator()(std::uint32_t m, double t) const {
   Transform x = rest(m, p.radius_nm.at(t));
+  if (!p.spin_deg_per_s.animated() && p.spin_deg_per_s.value == 0.0) return x;
   double angle = deg_to_rad(p.spin_deg_per_s.integral_to(std::max(0.0, t)));
   Transform spin{Vec3(0.0f), axis_angle(Vec3(0, 0, 1), static_cast<float>(angle))};
   return spin * x;
@@ -73,9 +94,9 @@ AssemblyModel build_assembly(const AssemblyParams& params, std::uint64_t seed, s
   seq.count = static_cast<std::uint32_t>(params.count);
   for (const StateParams& sp : params.states) {
     if (const auto* s = std::get_if<ScatterStateParams>(&sp)) {
-      seq.states.emplace_back(ScatterState{*s, seed, object});
+      seq.states.emplace_back(ScatterState(*s, seed, object, seq.count));
     } else {
-      seq.states.emplace_back(SphereState{std::get<SphereStateParams>(sp), seq.count});
+      seq.states.emplace_back(SphereState(std::get<SphereStateParams>(sp), seq.count));
     }
   }
   for (std::size_t n = 0; n < params.transitions.size(); ++n) {

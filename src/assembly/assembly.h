@@ -9,6 +9,7 @@
 #include "anim/track.h"
 
 #include <cstdint>
+#include <memory>
 #include <string_view>
 #include <variant>
 #include <vector>
@@ -72,16 +73,23 @@ struct AssemblyParams {
 
 // --- The framework instances built from the parameters ------------------------------------------
 
+// Per-instance data that does not change over time is computed once when the model is built
+// (shared between copies of a state); operator() adds only the time-dependent part.
 struct ScatterState {
   ScatterStateParams p;
   std::uint64_t seed = 0;
   std::uint64_t object = 0;
+  std::shared_ptr<const std::vector<Transform>> base;  // unit-cube position, random rotation
+
+  ScatterState(ScatterStateParams params, std::uint64_t seed, std::uint64_t object, std::uint32_t count);
   Transform operator()(std::uint32_t m, double t) const;
 };
 
 struct SphereState {
   SphereStateParams p;
-  std::uint32_t count = 0;
+  std::shared_ptr<const std::vector<Transform>> unit;  // Fibonacci point on the unit sphere, facing out
+
+  SphereState(SphereStateParams params, std::uint32_t count);
   Transform rest(std::uint32_t m, double radius) const;  // before spin
   Transform operator()(std::uint32_t m, double t) const;
 };
