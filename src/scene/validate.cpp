@@ -1,5 +1,6 @@
 // Checks that span several keys of a scene (single keys are checked against their ranges by the reader).
 #include "scene/locations.h"
+#include "scene/render_params.h"
 
 #include <cmath>
 
@@ -10,6 +11,11 @@ void validate_scene(const Scene& scene, const SceneLocations& where, std::vector
   auto err = [&](const std::string& path, std::string msg) { errors.push_back({where.at(path), std::move(msg)}); };
   auto warn = [&](const std::string& path, std::string msg) { warnings.push_back({where.at(path), std::move(msg)}); };
 
+  if (!scene.molecule.structure.empty() && resolve_data_path(scene.molecule.structure, where.file).empty()) {
+    err("molecule.structure", fmt::format("'molecule.structure' = \"{}\": file not found (looked for it as given, beside "
+                                          "the scene and in $TUBULE_DATA_DIR)",
+                                          scene.molecule.structure));
+  }
   if (!scene.assembly) {
     errors.push_back({{where.file, 1, 1}, "the scene has nothing to animate: add an [assembly] table"});
     return;
