@@ -21,6 +21,11 @@ tubule_layer(assembly
   SOURCES assembly/assembly.cpp
   DEPS tubule::anim)
 
+tubule_layer(dynamics
+  SOURCES dynamics/length_track.cpp dynamics/trace_csv.cpp dynamics/instability.cpp dynamics/fit.cpp
+          dynamics/trace_svg.cpp
+  DEPS tubule::anim)
+
 tubule_layer(fiber
   SOURCES fiber/fiber.cpp
   DEPS tubule::anim
