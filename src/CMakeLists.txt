@@ -35,6 +35,11 @@ tubule_layer(lattice
   SOURCES lattice/lattice_spec.cpp lattice/lattice.cpp lattice/lattice_place.cpp
   DEPS tubule::fiber)
 
+# The cap generator (paper 5.3): free tubulin, growing sheets, shrinking ram's horns, hydrolysis.
+tubule_layer(cap
+  SOURCES cap/cap.cpp
+  DEPS tubule::lattice tubule::dynamics)
+
 tubule_layer(scene
   SOURCES scene/scene.cpp scene/scene_io.cpp scene/scene_write.cpp scene/schema_doc.cpp scene/validate.cpp
   DEPS tubule::assembly tubule::fiber

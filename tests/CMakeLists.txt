@@ -6,9 +6,10 @@ add_executable(tubule_tests
   scene_test.cpp
   cli_test.cpp
   dynamics_test.cpp
+  cap_test.cpp
   fiber_spline_test.cpp
   lattice_test.cpp)
-target_link_libraries(tubule_tests PRIVATE tubule::export tubule::model tubule::dynamics tubule::lattice GTest::gtest GTest::gtest_main)
+target_link_libraries(tubule_tests PRIVATE tubule::export tubule::model tubule::dynamics tubule::cap tubule::lattice GTest::gtest GTest::gtest_main)
 tubule_set_options(tubule_tests)
 target_compile_definitions(tubule_tests PRIVATE
   TUBULE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

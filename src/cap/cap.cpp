@@ -1,0 +1,409 @@
+#include "cap/cap.h"
+
+#include "core/error.h"
+#include "core/noise.h"
+#include "core/parallel.h"
+#include "core/random.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace tubule {
+
+CapFrameParams cap_frame_params(const CapParams& p, double t, double dimer_length_nm) {
+  CapFrameParams f{};
+  f.cap_nm = static_cast<float>(std::max(1e-3, p.cap_length_nm.at(t)));
+  f.cloud_nm = static_cast<float>(std::max(0.0, p.free_cloud_length_nm.at(t)));
+  f.join_nm = static_cast<float>(std::max(1e-3, p.join_length_nm.at(t)));
+  f.free_disp_nm = static_cast<float>(p.free_displacement_nm.at(t));
+  f.free_rot_rad = static_cast<float>(deg_to_rad(p.free_rotation_deg.at(t)));
+  f.bend_rad = static_cast<float>(deg_to_rad(p.sheet_bend_deg.at(t)));
+  f.flap_rad = static_cast<float>(deg_to_rad(p.sheet_flap_deg.at(t)));
+  f.sheet_spacing_nm = static_cast<float>(p.sheet_pf_spacing_nm.at(t));
+  f.zip_fraction = static_cast<float>(std::clamp(p.zip_fraction.at(t), 1e-3, 1.0));
+  f.peel_rad_per_nm = static_cast<float>(deg_to_rad(p.peel_curvature_deg_per_dimer.at(t)) / dimer_length_nm);
+  f.break_nm = static_cast<float>(std::max(0.0, p.peel_break_dimers.at(t)) * dimer_length_nm);
+  f.hydrolysis.gtp_cap_length_nm = std::max(0.0, p.gtp_cap_length_nm.at(t));
+  f.hydrolysis.hydrolysis_region_nm = std::max(1e-9, p.hydrolysis_region_nm.at(t));
+  return f;
+}
+
+CapMicrotubule build_cap_microtubule(std::int32_t id, Fiber fiber, MicrotubuleLattice lattice, const LatticeNoise& noise,
+                                     LengthTrack length, const CapParams& params, std::uint64_t seed) {
+  CapMicrotubule mt;
+  mt.id = id;
+  mt.fiber = std::move(fiber);
+  mt.lattice = std::move(lattice);
+  mt.length = std::move(length);
+  mt.blend = ShapeBlend(mt.length, params.transition_s);
+  mt.key = stream_key(seed, 0x43415000u /* "CAP" */, static_cast<std::uint64_t>(id), Purpose::Cap);
+  const MicrotubuleLattice& lat = mt.lattice;
+  std::size_t n = 2 * lat.size();
+  for (auto* v : {&mt.px, &mt.py, &mt.pz, &mt.qw, &mt.qx, &mt.qy, &mt.qz, &mt.s_nm}) v->resize(n);
+  mt.pf32.resize(n);
+  mt.row32.resize(n);
+  parallel_for(lat.size(), 2048, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      for (int m = 0; m < 2; ++m) {
+        Subunit which = m == 0 ? Subunit::Alpha : Subunit::Beta;
+        Transform x = place_monomer(lat, mt.fiber, noise, k, which);
+        std::size_t o = 2 * k + static_cast<std::size_t>(m);
+        mt.px[o] = x.position.x;
+        mt.py[o] = x.position.y;
+        mt.pz[o] = x.position.z;
+        mt.qw[o] = x.rotation.w;
+        mt.qx[o] = x.rotation.x;
+        mt.qy[o] = x.rotation.y;
+        mt.qz[o] = x.rotation.z;
+        mt.s_nm[o] = static_cast<float>(lat.monomer_s(k, which));
+        mt.pf32[o] = lat.pf()[k];
+        mt.row32[o] = lat.row()[k];
+      }
+    }
+  });
+  int rows = lat.max_rows();
+  mt.row_min_s.assign(static_cast<std::size_t>(rows), 0.0f);
+  mt.row_max_s.assign(static_cast<std::size_t>(rows), 0.0f);
+  for (int r = 0; r < rows; ++r) {
+    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+    for (std::size_t k = lat.first_slot(r); k < lat.first_slot(r + 1); ++k) {
+      lo = std::min(lo, lat.s_nm()[k]);
+      hi = std::max(hi, lat.s_nm()[k]);
+    }
+    mt.row_min_s[static_cast<std::size_t>(r)] = lo;
+    mt.row_max_s[static_cast<std::size_t>(r)] = hi;
+  }
+  // Running extrema, so both are monotone in the row index and binary searches are exact.
+  for (int r = 1; r < rows; ++r)
+    mt.row_max_s[static_cast<std::size_t>(r)] = std::max(mt.row_max_s[static_cast<std::size_t>(r)], mt.row_max_s[static_cast<std::size_t>(r - 1)]);
+  for (int r = rows - 2; r >= 0; --r)
+    mt.row_min_s[static_cast<std::size_t>(r)] = std::min(mt.row_min_s[static_cast<std::size_t>(r)], mt.row_min_s[static_cast<std::size_t>(r + 1)]);
+  return mt;
+}
+
+namespace {
+
+// Everything about one microtubule at one time.
+struct MtFrame {
+  double tip_nm = 0.0;         // L(t), clamped to the lattice
+  float blend = 0.0f;          // 0 growing shape, 1 shrinking shape
+  bool shrinking_end = false;  // the end has lost its GTP cap
+  float bend_rad = 0.0f;       // sheet bend with the flapping at this time
+  CapFrameParams p{};
+  double t = 0.0;
+  std::vector<Vec3> motion;  // fiber displacement at s = k * motion_step_nm
+  std::size_t bulk_rows = 0;  // rows [0, bulk_rows) are wholly assembled
+  std::size_t end_rows = 0;   // rows [end_rows, ...) are wholly beyond the free cloud
+};
+
+MtFrame prepare(const CapModel& model, const CapMicrotubule& mt, double t) {
+  MtFrame f;
+  f.t = t;
+  const MicrotubuleLattice& lat = mt.lattice;
+  f.p = cap_frame_params(model.params, t, lat.geometry().spec.dimer_length_nm);
+  f.tip_nm = std::clamp(mt.length.length_um(t) * 1000.0, 0.0, lat.length_nm());
+  f.blend = static_cast<float>(mt.blend.at(t));
+  f.shrinking_end = mt.blend.shrinking_end(t);
+  float flap = f.p.flap_rad == 0.0f ? 0.0f
+                                    : value_noise_1d(splitmix64(mt.key ^ 0xF1A9u), t * model.params.sheet_flap_hz,
+                                                     NoiseInterp::Smooth);
+  f.bend_rad = f.p.bend_rad + f.p.flap_rad * flap;
+  auto below = [&](const std::vector<float>& v, double x) {  // first row with v[r] >= x
+    return static_cast<std::size_t>(std::lower_bound(v.begin(), v.end(), static_cast<float>(x)) - v.begin());
+  };
+  f.bulk_rows = below(mt.row_max_s, f.tip_nm - f.p.cap_nm);
+  std::size_t end = static_cast<std::size_t>(
+      std::upper_bound(mt.row_min_s.begin(), mt.row_min_s.end(), static_cast<float>(f.tip_nm + f.p.cloud_nm)) -
+      mt.row_min_s.begin());
+  f.end_rows = std::max(end, f.bulk_rows);
+  if (mt.fiber.motion().active()) {
+    double reach = std::min(mt.fiber.length_nm(), f.tip_nm + f.p.cloud_nm + mt.motion_step_nm);
+    auto n = static_cast<std::size_t>(std::ceil(reach / mt.motion_step_nm)) + 2;
+    f.motion.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      double s = static_cast<double>(k) * mt.motion_step_nm;
+      f.motion[k] = Vec3(mt.fiber.sample(s, t).position_nm - mt.fiber.sample(s).position_nm);
+    }
+  }
+  return f;
+}
+
+inline Vec3 motion_at(const MtFrame& f, const CapMicrotubule& mt, float s) {
+  if (f.motion.empty()) return Vec3(0.0f);
+  float x = std::max(0.0f, s / static_cast<float>(mt.motion_step_nm));
+  auto k = static_cast<std::size_t>(x);
+  if (k + 1 >= f.motion.size()) return f.motion.back();
+  float u = x - static_cast<float>(k);
+  return f.motion[k] + u * (f.motion[k + 1] - f.motion[k]);
+}
+
+// v1: the slot at rest, moved with the fiber.
+inline Transform assembled(const CapMicrotubule& mt, const MtFrame& f, std::size_t m) {
+  return {Vec3(mt.px[m], mt.py[m], mt.pz[m]) + motion_at(f, mt, mt.s_nm[m]), Quat(mt.qw[m], mt.qx[m], mt.qy[m], mt.qz[m])};
+}
+
+Quat rotation_from_vector(const Vec3& r) {
+  float a = glm::length(r);
+  if (a < 1e-9f) return Quat(1, 0, 0, 0);
+  return axis_angle(r / a, a);
+}
+
+// v0: `base` (v1, or near the end the end's shape) displaced and turned by high-frequency 2D value noise
+// over (arc length, time), one noise per protofilament and subunit.
+inline Transform free_state(const CapModel& model, const CapMicrotubule& mt, const MtFrame& f, std::size_t m,
+                            const Transform& base) {
+  const Transform& v1 = base;
+  std::uint64_t key = splitmix64(mt.key ^ (static_cast<std::uint64_t>(mt.pf32[m]) * 2 + (m & 1) + 1) * 0x9E3779B97F4A7C15ull);
+  double x = mt.s_nm[m] * model.params.free_noise_per_nm, y = f.t * model.params.free_noise_hz;
+  Vec3 d = f.p.free_disp_nm * vector_noise_2d(key, x, y);
+  Vec3 r = f.p.free_rot_rad * vector_noise_2d(splitmix64(key), x, y);
+  return {v1.position + d, rotation_from_vector(r) * v1.rotation};
+}
+
+// Per-instance uniform number in [0, 1) for the hydrolysis threshold.
+inline float instance_uniform(std::uint64_t key, std::size_t m) {
+  return static_cast<float>(splitmix64(key ^ (0xA5A5ull + m * 0xD1B54A32D192ED03ull)) >> 40) * 0x1.0p-24f;
+}
+
+inline Nucleotide nucleotide_of(const CapMicrotubule& mt, const MtFrame& f, std::size_t m, double d_dimer_nm) {
+  if ((m & 1) == 0) return Nucleotide::None;  // alpha: the N-site GTP is never hydrolysed
+  if (d_dimer_nm <= 0.0) return f.shrinking_end ? Nucleotide::Gdp : Nucleotide::Gtp;  // free tubulin
+  double d = std::max(0.0, f.tip_nm - mt.s_nm[m]);
+  return beta_nucleotide(d, f.shrinking_end, f.p.hydrolysis, instance_uniform(mt.key, m));
+}
+
+// The growing IDTF's structured position: the flat, bent sheet, zipping into v1 near the hinge.
+Transform sheet_shape(const CapMicrotubule& mt, const MtFrame& f, std::size_t m, const Transform& v1, float d_dimer) {
+  const LatticeGeometry& g = mt.lattice.geometry();
+  const float R = static_cast<float>(g.radius_nm);
+  Vec3 T = v1.rotation * Vec3(0, 0, 1), Nr = v1.rotation * Vec3(1, 0, 0), Y = v1.rotation * Vec3(0, 1, 0);
+  // Azimuth of the protofilament from the sheet's centre (the sheet opens at the seam, between
+  // protofilaments N - 1 and 0).
+  float centre = 0.5f * static_cast<float>(g.protofilaments - 1);
+  float rel = static_cast<float>(mt.pf32[m]) - centre;
+  float phi = rel * static_cast<float>(g.twist_rad);
+  float c = std::cos(phi), s = std::sin(phi);
+  Vec3 nc = c * Nr - s * Y, ec = s * Nr + c * Y;
+  Vec3 axis_point = v1.position - R * Nr;
+  float u = rel * (g.twist_rad < 0 ? -1.0f : 1.0f) * f.p.sheet_spacing_nm;
+  Vec3 flat = axis_point + R * nc + u * ec;
+  Quat q_flat = axis_angle(T, -phi) * v1.rotation;
+  // Bend about the hinge line (through the hinge point, along ec) by the sheet angle, turning +T
+  // towards +nc (outward).
+  float sigma = mt.s_nm[m] - static_cast<float>(f.tip_nm - f.p.cap_nm);
+  Vec3 hinge = axis_point - sigma * T + R * nc;
+  Quat bend = axis_angle(ec, f.bend_rad);
+  Transform sheet{hinge + bend * (flat - hinge), bend * q_flat};
+  float zip_start = f.p.cap_nm * (1.0f - f.p.zip_fraction);
+  float z = smoothstep01((d_dimer - zip_start) / (f.p.cap_nm - zip_start));
+  return mix(sheet, v1, z);
+}
+
+// The shrinking IDTF's structured position: the dimer on an outward arc of constant curvature from the
+// hinge, rigid, so consecutive dimers keep their contact.
+Transform curl_shape(const CapMicrotubule& mt, const MtFrame& f, std::size_t m, const Transform& v1, float d_dimer) {
+  float kappa = f.p.peel_rad_per_nm;
+  float sigma = std::max(0.0f, f.p.cap_nm - d_dimer);  // arc length of the dimer centre from the hinge
+  float theta = kappa * sigma;
+  if (theta == 0.0f) return v1;
+  Vec3 T = v1.rotation * Vec3(0, 0, 1), Nr = v1.rotation * Vec3(1, 0, 0), Y = v1.rotation * Vec3(0, 1, 0);
+  // The dimer centre at rest: half a monomer repeat from this monomer along the protofilament.
+  float half = 0.5f * static_cast<float>(mt.lattice.geometry().monomer_length_nm);
+  Vec3 offset = ((m & 1) == 0 ? half : -half) * T;  // from this monomer to the dimer centre
+  Vec3 centre = v1.position + offset;
+  Vec3 arc = ((1.0f - std::cos(theta)) / kappa) * Nr + (std::sin(theta) / kappa - sigma) * T;
+  Quat turn = axis_angle(Y, theta);
+  return {centre + arc + turn * (-offset), turn * v1.rotation};
+}
+
+struct MonomerResult {
+  Transform x;
+  Phase phase;
+};
+
+// The full path for a monomer of a row that is not wholly assembled. Returns false beyond the cloud.
+bool evaluate_monomer(const CapModel& model, const CapMicrotubule& mt, const MtFrame& f, std::size_t m, MonomerResult& r,
+                      Nucleotide* nucleotide) {
+  std::size_t slot = m / 2;
+  double s_dimer = mt.lattice.s_nm()[slot];
+  double d = f.tip_nm - s_dimer;
+  if (d < -static_cast<double>(f.p.cloud_nm)) return false;
+  Transform v1 = assembled(mt, f, m);
+  if (nucleotide) *nucleotide = nucleotide_of(mt, f, m, d);
+  // The instance-dependent timing, in length-time (Fig. 12): t0 = s, t1 = s + cap, evaluated at L(t).
+  InstanceTiming idt{s_dimer, s_dimer + f.p.cap_nm};
+  float i = idt.raw(f.tip_nm);
+  if (i >= 1.0f) {
+    r = {v1, Phase::Assembled};
+    return true;
+  }
+  auto dd = static_cast<float>(d);
+  float dc = std::max(0.0f, dd);  // free tubulin takes the shape of the end it is next to
+  float w = f.blend;
+  // The structured place (IDTF shape), blended between growing sheet and shrinking curl.
+  Transform shape;
+  if (w <= 0.0f) shape = sheet_shape(mt, f, m, v1, dc);
+  else if (w >= 1.0f) shape = curl_shape(mt, f, m, v1, dc);
+  else shape = mix(sheet_shape(mt, f, m, v1, dc), curl_shape(mt, f, m, v1, dc), w);
+  // v0 near the end: the free motion about the end's shape, fading to the free motion about the slot
+  // across the free cloud, so a dimer joins (or leaves) from close by instead of from its distant slot.
+  float g = dd > 0.0f ? 1.0f : smoothstep01(1.0f + dd / std::max(1e-3f, f.p.cloud_nm));
+  Transform v0 = free_state(model, mt, f, m, mix(v1, shape, g));
+  if (i <= 0.0f) {
+    r = {v0, Phase::Free};
+    return true;
+  }
+  float attach = smoothstep01(dd / f.p.join_nm);
+  float a = attach;
+  if (w > 0.0f) {
+    float sigma = f.p.cap_nm - dd;
+    float broken = smoothstep01((sigma - f.p.break_nm) / f.p.join_nm);
+    a = attach + (attach * (1.0f - broken) - attach) * w;
+  }
+  r = {mix(v0, shape, a), Phase::Cap};
+  return true;
+}
+
+std::size_t count_instances(const CapMicrotubule& mt, const MtFrame& f) {
+  const MicrotubuleLattice& lat = mt.lattice;
+  std::size_t n = 2 * lat.first_slot(static_cast<int>(f.bulk_rows));
+  double limit = f.tip_nm + f.p.cloud_nm;
+  for (std::size_t k = lat.first_slot(static_cast<int>(f.bulk_rows)); k < lat.first_slot(static_cast<int>(f.end_rows)); ++k)
+    if (lat.s_nm()[k] <= limit) n += 2;
+  return n;
+}
+
+void write_identity(const CapMicrotubule& mt, std::size_t m, Frame& out, std::size_t o) {
+  out.template_id[o] = static_cast<std::uint16_t>(m & 1);
+  out.mt[o] = mt.id;
+  out.pf[o] = mt.pf32[m];
+  out.row[o] = mt.row32[m];
+  out.subunit[o] = (m & 1) == 0 ? Subunit::Alpha : Subunit::Beta;
+}
+
+void fill_microtubule(const CapModel& model, const CapMicrotubule& mt, const MtFrame& f, Frame& out, std::size_t o,
+                      const MtFrame* before, const MtFrame* after, double h) {
+  const MicrotubuleLattice& lat = mt.lattice;
+  std::size_t bulk = 2 * lat.first_slot(static_cast<int>(f.bulk_rows));
+  // Fast path: wholly assembled rows.
+  std::memcpy(&out.qw[o], mt.qw.data(), bulk * sizeof(float));
+  std::memcpy(&out.qx[o], mt.qx.data(), bulk * sizeof(float));
+  std::memcpy(&out.qy[o], mt.qy.data(), bulk * sizeof(float));
+  std::memcpy(&out.qz[o], mt.qz.data(), bulk * sizeof(float));
+  std::memcpy(&out.pf[o], mt.pf32.data(), bulk * sizeof(std::int32_t));
+  std::memcpy(&out.row[o], mt.row32.data(), bulk * sizeof(std::int32_t));
+  std::fill_n(&out.phase[o], bulk, Phase::Assembled);
+  std::fill_n(&out.mt[o], bulk, mt.id);
+  if (f.motion.empty()) {
+    std::memcpy(&out.px[o], mt.px.data(), bulk * sizeof(float));
+    std::memcpy(&out.py[o], mt.py.data(), bulk * sizeof(float));
+    std::memcpy(&out.pz[o], mt.pz.data(), bulk * sizeof(float));
+  } else {
+    for (std::size_t m = 0; m < bulk; ++m) {
+      Vec3 d = motion_at(f, mt, mt.s_nm[m]);
+      out.px[o + m] = mt.px[m] + d.x;
+      out.py[o + m] = mt.py[m] + d.y;
+      out.pz[o + m] = mt.pz[m] + d.z;
+    }
+  }
+  // Nucleotides: GDP far behind the tip, per beta near it.
+  double gdp_before = f.tip_nm - f.p.hydrolysis.gtp_cap_length_nm - f.p.hydrolysis.hydrolysis_region_nm;
+  for (std::size_t m = 0; m < bulk; m += 2) {
+    out.template_id[o + m] = 0;
+    out.template_id[o + m + 1] = 1;
+    out.subunit[o + m] = Subunit::Alpha;
+    out.subunit[o + m + 1] = Subunit::Beta;
+    out.nucleotide[o + m] = Nucleotide::None;
+    out.nucleotide[o + m + 1] = (mt.s_nm[m + 1] < gdp_before || f.shrinking_end)
+                                    ? Nucleotide::Gdp
+                                    : nucleotide_of(mt, f, m + 1, f.tip_nm - lat.s_nm()[m / 2]);
+  }
+  bool vel = before && after;
+  if (vel) {
+    auto inv = static_cast<float>(0.5 / h);
+    std::size_t fast = 2 * lat.first_slot(static_cast<int>(std::min({f.bulk_rows, before->bulk_rows, after->bulk_rows})));
+    for (std::size_t m = 0; m < fast; ++m) {
+      Vec3 v = (motion_at(*after, mt, mt.s_nm[m]) - motion_at(*before, mt, mt.s_nm[m])) * inv;
+      out.vx[o + m] = v.x;
+      out.vy[o + m] = v.y;
+      out.vz[o + m] = v.z;
+    }
+    for (std::size_t m = fast; m < bulk; ++m) {
+      MonomerResult a{}, b{};
+      evaluate_monomer(model, mt, *before, m, a, nullptr);
+      evaluate_monomer(model, mt, *after, m, b, nullptr);
+      Vec3 v = (b.x.position - a.x.position) * inv;
+      out.vx[o + m] = v.x;
+      out.vy[o + m] = v.y;
+      out.vz[o + m] = v.z;
+    }
+  }
+  // The cap and the free cloud.
+  std::size_t w = o + bulk;
+  std::size_t end = 2 * lat.first_slot(static_cast<int>(f.end_rows));
+  for (std::size_t m = bulk; m < end; ++m) {
+    MonomerResult r{};
+    Nucleotide nuc = Nucleotide::None;
+    if (!evaluate_monomer(model, mt, f, m, r, &nuc)) continue;
+    out.set_transform(w, r.x);
+    out.phase[w] = r.phase;
+    out.nucleotide[w] = nuc;
+    write_identity(mt, m, out, w);
+    if (vel) {
+      MonomerResult a{}, b{};
+      // Outside the cloud at t -+ h: the monomer has no position there; hold it.
+      if (!evaluate_monomer(model, mt, *before, m, a, nullptr)) a = r;
+      if (!evaluate_monomer(model, mt, *after, m, b, nullptr)) b = r;
+      Vec3 v = (b.x.position - a.x.position) * static_cast<float>(0.5 / h);
+      out.vx[w] = v.x;
+      out.vy[w] = v.y;
+      out.vz[w] = v.z;
+    }
+    ++w;
+  }
+}
+
+}  // namespace
+
+void evaluate_cap(const CapModel& model, double t, Frame& out, double velocity_h_s) {
+  const auto& mts = model.microtubules;
+  std::size_t n = mts.size();
+  bool vel = velocity_h_s > 0.0;
+  std::vector<MtFrame> frames(n), before(vel ? n : 0), after(vel ? n : 0);
+  std::vector<std::size_t> offset(n + 1, 0);
+  parallel_for(n, 1, [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k) {
+      frames[k] = prepare(model, mts[k], t);
+      if (vel) {
+        before[k] = prepare(model, mts[k], t - velocity_h_s);
+        after[k] = prepare(model, mts[k], t + velocity_h_s);
+      }
+      offset[k + 1] = count_instances(mts[k], frames[k]);
+    }
+  });
+  std::size_t base = out.size();
+  offset[0] = base;
+  for (std::size_t k = 0; k < n; ++k) offset[k + 1] += offset[k];
+  if (vel) TUBULE_CHECK_EQ(out.vx.size(), base);
+  out.resize(offset[n], vel || !out.vx.empty());
+  parallel_for(n, 1, [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k)
+      fill_microtubule(model, mts[k], frames[k], out, offset[k], vel ? &before[k] : nullptr, vel ? &after[k] : nullptr,
+                       velocity_h_s);
+  });
+}
+
+CapMonomer evaluate_cap_monomer(const CapModel& model, const CapMicrotubule& mt, std::size_t monomer, double t) {
+  MtFrame f = prepare(model, mt, t);
+  CapMonomer c;
+  MonomerResult r{};
+  Nucleotide nuc = Nucleotide::None;
+  c.instanced = evaluate_monomer(model, mt, f, monomer, r, &nuc);
+  c.x = r.x;
+  c.phase = r.phase;
+  c.nucleotide = nuc;
+  return c;
+}
+
+}  // namespace tubule
