@@ -15,8 +15,8 @@ packages=(
   # viewer and its tests under a virtual display
   libglfw3-dev libimgui-dev libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   xvfb xauth xdotool x11-apps imagemagick
-  # exports
-  libtinygltf-dev
+  # exports, and the real clients that read them in the tests (Blender imports the .glb, PyMOL the PDB/mmCIF)
+  libtinygltf-dev blender pymol
 )
 
 missing=()
