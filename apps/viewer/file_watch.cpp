@@ -1,0 +1,50 @@
+#include "viewer/file_watch.h"
+
+namespace tubule::viewer {
+
+std::vector<std::filesystem::path> scene_data_files(const Scene& scene) {
+  std::vector<std::filesystem::path> out;
+  auto add = [&](const std::string& name) {
+    if (name.empty()) return;
+    std::filesystem::path p = resolve_data_path(name, scene.source);
+    if (!p.empty()) out.push_back(p);
+  };
+  add(scene.molecule.structure);
+  return out;
+}
+
+FileWatch::Stamp FileWatch::stamp(const std::filesystem::path& p) {
+  Stamp s;
+  std::error_code ec;
+  auto st = std::filesystem::status(p, ec);
+  if (ec || !std::filesystem::exists(st)) return s;
+  s.exists = true;
+  s.time = std::filesystem::last_write_time(p, ec);
+  s.size = std::filesystem::file_size(p, ec);
+  if (ec) s.size = 0;
+  return s;
+}
+
+void FileWatch::watch(std::vector<std::filesystem::path> files) {
+  files_ = std::move(files);
+  refresh();
+}
+
+bool FileWatch::changed() {
+  bool any = false;
+  for (std::size_t k = 0; k < files_.size(); ++k) {
+    Stamp s = stamp(files_[k]);
+    if (!(s == stamps_[k])) {
+      stamps_[k] = s;
+      any = true;
+    }
+  }
+  return any;
+}
+
+void FileWatch::refresh() {
+  stamps_.clear();
+  for (const auto& f : files_) stamps_.push_back(stamp(f));
+}
+
+}  // namespace tubule::viewer

@@ -1,0 +1,82 @@
+#include "viewer/orbit_camera.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tubule::viewer {
+namespace {
+constexpr float kMaxElevation = 1.5533f;  // 89 degrees
+Vec3 direction(float az, float el) {  // from the target towards the eye
+  return {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
+}
+}  // namespace
+
+Vec3 OrbitCamera::position() const { return target + distance_nm * direction(azimuth_rad, elevation_rad); }
+
+Camera OrbitCamera::camera() const {
+  return look_at(position(), target, Vec3(0.0f, 0.0f, 1.0f), fov_y_rad, distance_nm, aperture_nm);
+}
+
+void OrbitCamera::orbit(float dx_px, float dy_px) {
+  azimuth_rad -= dx_px * 0.006f;
+  elevation_rad = std::clamp(elevation_rad + dy_px * 0.006f, -kMaxElevation, kMaxElevation);
+  azimuth_rad = std::remainder(azimuth_rad, 6.2831853f);
+}
+
+void OrbitCamera::pan(float dx_px, float dy_px, float viewport_h) {
+  Camera c = camera();
+  // One pixel at the target's distance covers this many nm.
+  float nm_per_px = 2.0f * distance_nm * std::tan(0.5f * fov_y_rad) / std::max(1.0f, viewport_h);
+  target += (-dx_px * c.right + dy_px * c.up) * nm_per_px;
+}
+
+void OrbitCamera::zoom(float wheel_steps) {
+  distance_nm = std::clamp(distance_nm * std::pow(0.88f, wheel_steps), 1e-2f, 1e9f);
+}
+
+void OrbitCamera::fly(float forward, float right, float up, float dt_s) {
+  Camera c = camera();
+  target += (forward * c.forward + right * c.right + up * Vec3(0.0f, 0.0f, 1.0f)) * (distance_nm * dt_s);
+}
+
+void OrbitCamera::focus(Vec3 point, float distance) {
+  target = point;
+  if (distance > 0.0f) distance_nm = distance;
+}
+
+OrbitCamera orbit_from(const Camera& c) {
+  OrbitCamera o;
+  o.distance_nm = std::max(1e-2f, c.focus_nm);
+  o.target = c.position + c.forward * o.distance_nm;
+  Vec3 back = -c.forward;
+  o.azimuth_rad = std::atan2(back.y, back.x);
+  o.elevation_rad = std::clamp(std::asin(std::clamp(back.z, -1.0f, 1.0f)), -kMaxElevation, kMaxElevation);
+  o.fov_y_rad = c.fov_y_rad;
+  o.aperture_nm = c.aperture_nm;
+  return o;
+}
+
+CameraKey camera_key_of(const OrbitCamera& c, double t_s) {
+  CameraKey k;
+  k.t_s = t_s;
+  Vec3 p = c.position();
+  k.position_x_nm = p.x, k.position_y_nm = p.y, k.position_z_nm = p.z;
+  k.target_x_nm = c.target.x, k.target_y_nm = c.target.y, k.target_z_nm = c.target.z;
+  k.up_x = 0.0, k.up_y = 0.0, k.up_z = 1.0;
+  k.fov_deg = c.fov_y_rad * 180.0 / 3.14159265358979323846;
+  k.focus_nm = 0.0;  // the distance to the target
+  k.aperture_nm = c.aperture_nm;
+  return k;
+}
+
+void insert_camera_key(std::vector<CameraKey>& keys, const CameraKey& key) {
+  for (auto& k : keys)
+    if (std::abs(k.t_s - key.t_s) < 1e-6) {
+      k = key;
+      return;
+    }
+  auto it = std::upper_bound(keys.begin(), keys.end(), key.t_s, [](double t, const CameraKey& k) { return t < k.t_s; });
+  keys.insert(it, key);
+}
+
+}  // namespace tubule::viewer

@@ -1,0 +1,50 @@
+// The viewer's interactive camera: orbit about a target, pan, zoom (dolly) and fly, as plain math on
+// values (no window, no GL), so it is unit-tested headless. Up is the scene's +z, as in the framing
+// camera of render/camera.h; angles in radians, distances in nm. A `ViewBookmark` is a saved view;
+// `camera_key_of` turns the current view into a [[camera.key]] of the scene's camera path.
+#pragma once
+
+#include "render/camera.h"
+#include "scene/render_params.h"
+
+#include <string>
+
+namespace tubule::viewer {
+
+struct OrbitCamera {
+  Vec3 target{0.0f};
+  float distance_nm = 100.0f;
+  float azimuth_rad = 0.0f;    // about +z; 0 = looking from +x towards the target
+  float elevation_rad = 0.0f;  // above the horizon, within +-89 degrees
+  float fov_y_rad = 0.7f;
+  float aperture_nm = 0.0f;
+
+  Vec3 position() const;
+  // A pinhole (or thin lens when aperture_nm > 0) camera focused on the target.
+  Camera camera() const;
+
+  // Mouse motion in pixels of a viewport `viewport_h` pixels high.
+  void orbit(float dx_px, float dy_px);
+  void pan(float dx_px, float dy_px, float viewport_h);
+  void zoom(float wheel_steps);  // > 0 moves closer
+  // Moves target and eye together along the view axes (forward, right, up), in units of
+  // `distance_nm` per second, for `dt_s` seconds.
+  void fly(float forward, float right, float up, float dt_s);
+  // Keeps the direction, looks at `point` from `distance` (0 = keep the distance).
+  void focus(Vec3 point, float distance = 0.0f);
+};
+
+// The orbit camera that sees what `c` sees (target at its focus distance; roll is dropped).
+OrbitCamera orbit_from(const Camera& c);
+
+struct ViewBookmark {
+  std::string name;
+  OrbitCamera view;
+};
+
+// A camera-path key at time t_s reproducing the orbit camera's view.
+CameraKey camera_key_of(const OrbitCamera& c, double t_s);
+// Inserts `key` into `keys` in time order, replacing a key at the same time (within 1e-6 s).
+void insert_camera_key(std::vector<CameraKey>& keys, const CameraKey& key);
+
+}  // namespace tubule::viewer

@@ -1,0 +1,254 @@
+#include "viewer/render_worker.h"
+
+#include "model/model.h"
+#include "render/library.h"
+#include "render/renderer.h"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+namespace tubule::viewer {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// The part of a scene a Frame depends on: all but [molecule], [render] and [camera].
+Scene model_part(const Scene& s) {
+  Scene m = s;
+  m.molecule = {};
+  m.render = {};
+  m.camera = {};
+  m.source.clear();
+  return m;
+}
+
+bool same_camera(const std::optional<Camera>& a, const std::optional<Camera>& b) {
+  if (a.has_value() != b.has_value()) return false;
+  if (!a) return true;
+  return a->position == b->position && a->forward == b->forward && a->up == b->up && a->right == b->right &&
+         a->fov_y_rad == b->fov_y_rad && a->focus_nm == b->focus_nm && a->aperture_nm == b->aperture_nm;
+}
+
+}  // namespace
+
+bool ViewRequest::operator==(const ViewRequest& o) const {
+  return t == o.t && width == o.width && height == o.height && data_generation == o.data_generation &&
+         same_camera(camera, o.camera) && scene == o.scene && scene.source == o.scene.source;
+}
+
+struct RenderWorker::State {
+  std::optional<ViewRequest> applied;  // the request the current frame and accumulation belong to
+  std::optional<Scene> model_scene, library_scene;
+  std::uint64_t data_generation = ~0ull;
+  Model model;
+  std::unique_ptr<Renderer> renderer;
+  std::unique_ptr<ProgressiveRender> progressive;
+  Frame frame;
+  RenderSettings settings;
+  bool ready = false;  // a frame is set and can be refined
+  int max_samples = 1;
+  Bounds bounds;
+  float pad_nm = 0.0f;
+  std::optional<double> frame_t;
+  std::uint64_t frame_model_builds = ~0ull;
+};
+
+RenderWorker::RenderWorker(std::function<void()> wake) : state_(std::make_unique<State>()), wake_(std::move(wake)) {
+  thread_ = std::thread([this] { run(); });
+}
+
+RenderWorker::~RenderWorker() {
+  {
+    std::lock_guard lk(mutex_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  thread_.join();
+}
+
+void RenderWorker::submit(const ViewRequest& request) {
+  {
+    std::lock_guard lk(mutex_);
+    if (last_submitted_ && *last_submitted_ == request) return;
+    last_submitted_ = request;
+    pending_ = request;
+    pending_serial_ = ++serial_;
+  }
+  cv_.notify_all();
+}
+
+std::optional<RgbImage> RenderWorker::take_image() {
+  std::lock_guard lk(mutex_);
+  std::optional<RgbImage> out = std::move(image_);
+  image_.reset();
+  return out;
+}
+
+void RenderWorker::request_pick(int x, int y) {
+  {
+    std::lock_guard lk(mutex_);
+    pick_request_ = {x, y};
+  }
+  cv_.notify_all();
+}
+
+std::optional<PickInfo> RenderWorker::take_pick() {
+  std::lock_guard lk(mutex_);
+  std::optional<PickInfo> out = pick_result_;
+  pick_result_.reset();
+  return out;
+}
+
+WorkerStatus RenderWorker::status() const {
+  std::lock_guard lk(mutex_);
+  WorkerStatus s = status_;
+  s.newest_request = serial_;
+  return s;
+}
+
+void RenderWorker::run() {
+  State& st = *state_;
+  for (;;) {
+    std::optional<ViewRequest> req;
+    std::uint64_t serial = 0;
+    std::optional<std::pair<int, int>> pick;
+    {
+      std::unique_lock lk(mutex_);
+      cv_.wait(lk, [&] {
+        return stop_ || pending_ || pick_request_ || (st.ready && st.progressive && st.progressive->steps() <= st.max_samples);
+      });
+      if (stop_) return;
+      req = std::move(pending_);
+      pending_.reset();
+      serial = pending_serial_;
+      pick = pick_request_;
+      pick_request_.reset();
+    }
+    WorkerStatus s;
+    {
+      std::lock_guard lk(mutex_);
+      s = status_;
+    }
+    try {
+      if (req) {
+        s.error.clear();
+        const Scene& scene = req->scene;
+        bool data_changed = req->data_generation != st.data_generation;
+        // Library (and renderer) when [molecule] changed.
+        if (!st.renderer || data_changed || !st.library_scene || !(st.library_scene->molecule == scene.molecule) ||
+            st.library_scene->source != scene.source) {
+          auto t0 = Clock::now();
+          MoleculeLibrary lib = build_library(scene);
+          st.pad_nm = 0.0f;
+          for (const auto& tp : lib.templates) st.pad_nm = std::max(st.pad_nm, tp.bounding_radius_nm);
+          st.progressive.reset();
+          st.ready = false;
+          st.renderer = std::make_unique<Renderer>(std::move(lib));
+          st.library_scene = scene;
+          s.library_build_s = seconds_since(t0);
+          ++s.library_builds;
+          st.bounds = {};
+          s.has_bounds = false;
+        }
+        // Model when anything a Frame depends on changed.
+        if (data_changed || !st.model_scene || !(model_part(*st.model_scene) == model_part(scene))) {
+          auto t0 = Clock::now();
+          st.model = build_model(scene);
+          st.model_scene = scene;
+          s.model_build_s = seconds_since(t0);
+          ++s.model_builds;
+          s.has_bounds = false;
+        }
+        st.data_generation = req->data_generation;
+        if (!s.has_bounds) {
+          Bounds b;
+          double d = scene.scene.duration_s;
+          for (double t : {0.0, 0.5 * d, d}) extend(b, bounds_of(evaluate(st.model, t), st.pad_nm));
+          st.bounds = b;
+          s.bounds = b;
+          s.has_bounds = true;
+        }
+        // Frame at the requested time.
+        RenderSettings rs = render_settings_at(scene, req->t, static_cast<std::int64_t>(std::llround(req->t * scene.scene.fps)));
+        rs.width = req->width;
+        rs.height = req->height;
+        if (!st.frame_t || *st.frame_t != req->t || st.frame_model_builds != s.model_builds ||
+            (st.applied && st.applied->scene.render.motion_blur != scene.render.motion_blur)) {
+          auto t0 = Clock::now();
+          EvaluateOptions eo;
+          eo.velocities = rs.motion_blur;
+          evaluate(st.model, req->t, st.frame, eo);
+          st.frame_t = req->t;
+          st.frame_model_builds = s.model_builds;
+          s.frame_s = seconds_since(t0);
+        }
+        s.instances = st.frame.size();
+        s.scene_camera = camera_at(scene.camera, req->t, st.bounds, scene.render.depth_of_field);
+        CameraParams framing = scene.camera;
+        framing.key.clear();
+        s.framing_camera = camera_at(framing, req->t, st.bounds, scene.render.depth_of_field);
+        Camera cam = req->camera ? *req->camera : s.scene_camera;
+        st.renderer->set_frame(st.frame, cam, rs);
+        if (!st.progressive || !st.applied || st.applied->width != req->width || st.applied->height != req->height)
+          st.progressive = std::make_unique<ProgressiveRender>(*st.renderer, req->width, req->height, 2);
+        st.progressive->restart();
+        st.settings = rs;
+        st.max_samples = std::max(1, static_cast<int>(scene.render.spp));
+        st.applied = std::move(req);
+        st.ready = true;
+        s.samples = 0;
+        s.converged = false;
+        s.applied_request = serial;
+        s.max_samples = st.max_samples;
+      }
+      if (pick && st.ready) {
+        PickInfo p;
+        p.t = st.applied->t;
+        std::int64_t k = st.renderer->pick(pick->first, pick->second, st.applied->width, st.applied->height);
+        if (k >= 0 && static_cast<std::size_t>(k) < st.frame.size()) {
+          auto i = static_cast<std::size_t>(k);
+          p.instance = k;
+          p.position = st.frame.position(i);
+          Camera cam = st.applied->camera ? *st.applied->camera : s.scene_camera;
+          p.distance_nm = glm::length(p.position - cam.position);
+          p.template_id = st.frame.template_id[i];
+          p.phase = st.frame.phase[i];
+          p.nucleotide = st.frame.nucleotide[i];
+          p.subunit = st.frame.subunit[i];
+          p.mt = st.frame.mt[i], p.pf = st.frame.pf[i], p.row = st.frame.row[i];
+        }
+        std::lock_guard lk(mutex_);
+        pick_result_ = p;
+      }
+      std::optional<RgbImage> img;
+      if (st.ready && st.progressive->steps() <= st.max_samples) {
+        auto t0 = Clock::now();
+        img = st.progressive->step(st.settings);
+        s.step_s = seconds_since(t0);
+        s.samples = st.progressive->steps() - 1;  // step 0 is the reduced pass
+        s.converged = s.samples >= st.max_samples;
+        ++s.images;
+      }
+      std::lock_guard lk(mutex_);
+      status_ = s;
+      if (img) image_ = std::move(img);
+    } catch (const std::exception& e) {
+      // Keep the last image; retry only when a new request comes.
+      st.ready = false;
+      std::string msg = e.what();
+      if (const auto* ie = dynamic_cast<const InputError*>(&e)) {
+        msg.clear();
+        for (const auto& d : ie->diagnostics()) msg += (msg.empty() ? "" : "\n") + d.to_string();
+      }
+      s.error = msg;
+      if (serial) s.applied_request = serial;
+      std::lock_guard lk(mutex_);
+      status_ = s;
+    }
+    if (wake_) wake_();
+  }
+}
+
+}  // namespace tubule::viewer

@@ -1,0 +1,245 @@
+// The viewer's own panels (the scene's parameters are param_panel.cpp): the timeline, the View tab
+// (camera, bookmarks, camera path, selection and highlighting), the Files tab (save, reload state,
+// screenshot, movie) and the overlay on the image (errors, refinement progress).
+#include "render/selection.h"
+#include "viewer/viewer_app.h"
+
+#include <fmt/format.h>
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace tubule::viewer {
+namespace {
+// ImGui 1.86 has no SeparatorText.
+void section(const char* title) {
+  ImGui::Spacing();
+  ImGui::TextColored(ImVec4(0.55f, 0.75f, 1.0f, 1.0f), "%s", title);
+  ImGui::Separator();
+}
+}  // namespace
+
+void draw_timeline(App& app) {
+  ImGuiIO& io = ImGui::GetIO();
+  float h = app.image_max.y;
+  ImGui::SetNextWindowPos(ImVec2(0, h));
+  ImGui::SetNextWindowSize(ImVec2(io.DisplaySize.x, io.DisplaySize.y - h));
+  ImGui::Begin("Timeline", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  record_item(&app.map, "panel:Timeline");
+  const SceneSettings& s = app.good.scene;
+  double duration = s.duration_s, frame_dt = 1.0 / s.fps;
+  if (ImGui::Button("|<")) app.t = 0.0;
+  ImGui::SameLine();
+  if (ImGui::Button("<")) app.t = std::max(0.0, app.t - frame_dt);
+  ImGui::SameLine();
+  if (ImGui::Button(app.playing ? "pause" : "play ", ImVec2(52, 0))) {
+    if (!app.playing && app.t >= duration && !app.loop) app.t = 0.0;
+    app.playing = !app.playing;
+  }
+  record_item(&app.map, "timeline:play");
+  ImGui::SameLine();
+  if (ImGui::Button(">")) app.t = std::min(duration, app.t + frame_dt);
+  ImGui::SameLine();
+  if (ImGui::Button(">|")) app.t = duration;
+  ImGui::SameLine();
+  ImGui::Checkbox("loop", &app.loop);
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(120);
+  ImGui::SliderFloat("speed", &app.speed, 0.05f, 20.0f, "%.2fx", ImGuiSliderFlags_Logarithmic);
+  ImGui::SameLine();
+  std::int64_t frame = static_cast<std::int64_t>(std::llround(app.t * s.fps));
+  std::int64_t last = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor(duration * s.fps + 1e-9)));
+  ImGui::SetNextItemWidth(110);
+  std::int64_t step = 1;
+  if (ImGui::InputScalar("frame", ImGuiDataType_S64, &frame, &step, nullptr, "%lld")) {
+    frame = std::clamp<std::int64_t>(frame, 0, last);
+    app.t = static_cast<double>(frame) / s.fps;
+  }
+  ImGui::SameLine();
+  ImGui::Text("/ %lld   t = %.3f s", static_cast<long long>(last), app.t);
+
+  ImGui::SetNextItemWidth(-1);
+  double lo = 0.0, hi = std::max(duration, 1e-6);
+  ImGui::SliderScalar("##time", ImGuiDataType_Double, &app.t, &lo, &hi, "%.3f s", ImGuiSliderFlags_NoRoundToFormat);
+  record_item(&app.map, "timeline:scrub");
+
+  // Length of each microtubule over time, with the current time marked and the phase coloured.
+  // Microtubule scenes are not in the Scene yet (only the Fig. 2 assembly is): see the report in
+  // docs/viewer.md. Until then the strip says so.
+  ImGui::TextDisabled("length plot: this scene has no microtubules (the Fig. 2 assembly has no length)");
+  ImGui::End();
+}
+
+namespace {
+
+void selection_section(App& app) {
+  section("Selection");
+  if (!app.selected) {
+    ImGui::TextDisabled("click a molecule in the image (double click: focus on it)");
+    return;
+  }
+  const PickInfo& p = *app.selected;
+  if (p.instance < 0) {
+    ImGui::TextDisabled("background (nothing under the mouse)");
+    return;
+  }
+  ImGui::Text("instance %lld at t = %.3f s, template %u", static_cast<long long>(p.instance), p.t, p.template_id);
+  if (p.mt >= 0) ImGui::Text("microtubule %d, protofilament %d, row %d", p.mt, p.pf, p.row);
+  ImGui::Text("subunit %s, nucleotide %s, phase %s", std::string(subunit_name(p.subunit)).c_str(),
+              std::string(nucleotide_name(p.nucleotide)).c_str(), std::string(phase_name(p.phase)).c_str());
+  ImGui::Text("position (%.1f, %.1f, %.1f) nm, %.0f nm away", p.position.x, p.position.y, p.position.z, p.distance_nm);
+  if (ImGui::Button("focus (F)")) {
+    begin_free_camera(app);
+    app.orbit.focus(p.position, std::max(20.0f, p.distance_nm * 0.35f));
+  }
+  ImGui::Text("highlight (render.highlight):");
+  auto button = [&](const char* label, const std::string& sel) {
+    ImGui::SameLine();
+    if (ImGui::SmallButton(label)) set_highlight(app, sel);
+  };
+  if (p.mt >= 0) {
+    ImGui::NewLine();
+    button("this protofilament", fmt::format("mt {} protofilament {}", p.mt, p.pf));
+    button("seam", fmt::format("mt {} seam", p.mt));
+    button("GTP cap", fmt::format("mt {} gtp beta", p.mt));
+    button("this row", fmt::format("mt {} row {}", p.mt, p.row));
+  }
+  ImGui::NewLine();
+  button("same phase", std::string(phase_name(p.phase)));
+  if (p.subunit != Subunit::None) button("same subunit", std::string(subunit_name(p.subunit)));
+  button("none", "");
+}
+
+}  // namespace
+
+void draw_view_panel(App& app) {
+  section("Camera");
+  bool follow = app.follow_scene_camera;
+  if (ImGui::Checkbox(app.good.camera.key.empty() ? "scene camera (framing)" : "play the camera path", &follow)) {
+    if (follow) app.follow_scene_camera = true;
+    else begin_free_camera(app);
+  }
+  record_item(&app.map, "view:follow");
+  ImGui::SameLine();
+  if (ImGui::Button("reset (R)")) reset_camera(app);
+  ImGui::TextDisabled("drag: orbit  right/shift drag: pan  wheel: zoom  WASD QE: fly");
+  if (!app.follow_scene_camera) {
+    OrbitCamera& o = app.orbit;
+    float fov_deg = o.fov_y_rad * 57.29578f;
+    ImGui::SetNextItemWidth(160);
+    if (ImGui::SliderFloat("field of view", &fov_deg, 1.0f, 120.0f, "%.1f deg")) o.fov_y_rad = fov_deg / 57.29578f;
+    ImGui::Text("target (%.1f, %.1f, %.1f) nm, distance %.1f nm", o.target.x, o.target.y, o.target.z, o.distance_nm);
+  }
+
+  section("Bookmarks");
+  if (ImGui::Button("bookmark this view")) {
+    begin_free_camera(app);
+    app.bookmarks.push_back({fmt::format("view {}", app.bookmarks.size() + 1), app.orbit});
+  }
+  std::optional<std::size_t> remove;
+  for (std::size_t k = 0; k < app.bookmarks.size(); ++k) {
+    ImGui::PushID(static_cast<int>(k));
+    if (ImGui::SmallButton(fmt::format("{} ({})", app.bookmarks[k].name, k < 9 ? fmt::format("key {}", k + 1) : "").c_str())) {
+      app.follow_scene_camera = false;
+      app.orbit = app.bookmarks[k].view;
+    }
+    ImGui::SameLine();
+    if (ImGui::SmallButton("x")) remove = k;
+    ImGui::PopID();
+  }
+  if (remove) app.bookmarks.erase(app.bookmarks.begin() + static_cast<std::ptrdiff_t>(*remove));
+
+  section("Camera path");
+  ImGui::Text("%zu keys in [[camera.key]]", app.edited.camera.key.size());
+  if (ImGui::Button("record this view as a key at t")) {
+    begin_free_camera(app);
+    insert_camera_key(app.edited.camera.key, camera_key_of(app.orbit, app.t));
+  }
+  record_item(&app.map, "view:record_key");
+  ImGui::SameLine();
+  if (ImGui::Button("play path")) {
+    app.follow_scene_camera = true;
+    app.playing = true;
+  }
+  if (!app.edited.camera.key.empty()) {
+    ImGui::SameLine();
+    if (ImGui::Button("clear path")) app.edited.camera.key.clear();
+  }
+  selection_section(app);
+}
+
+void draw_files_panel(App& app) {
+  section("Scene file");
+  ImGui::SetNextItemWidth(-70);
+  ImGui::InputText("##save", &app.save_path);
+  ImGui::SameLine();
+  if (ImGui::Button("save")) save_scene(app);
+  record_item(&app.map, "files:save");
+  ImGui::TextDisabled("Ctrl+S saves; every value is kept and the file stays readable");
+  if (!app.opt.scene_path.empty()) {
+    ImGui::Text("watching %zu file(s) for changes; %llu reload(s)", app.watch.files().size(),
+                static_cast<unsigned long long>(app.reloads));
+    for (const auto& f : app.watch.files()) ImGui::BulletText("%s", f.string().c_str());
+  }
+  if (!app.reload_error.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.4f, 1.0f));
+    ImGui::TextWrapped("the file on disk is invalid; showing the last good scene:\n%s", app.reload_error.c_str());
+    ImGui::PopStyleColor();
+  }
+  if (!app.message.empty()) ImGui::TextWrapped("%s", app.message.c_str());
+
+  section("Screenshot");
+  ImGui::SetNextItemWidth(-110);
+  ImGui::InputText("##shotdir", &app.screenshot_dir);
+  ImGui::SameLine();
+  if (ImGui::Button("screenshot")) app.screenshot_requested = true;
+  ImGui::TextDisabled("F12: the window as PNG into this folder");
+
+  section("Movie");
+  MovieProgress mp = app.movie.progress();
+  ImGui::SetNextItemWidth(-70);
+  ImGui::InputText("##movie", &app.movie_path);
+  ImGui::SameLine();
+  if (!mp.running) {
+    if (ImGui::Button("render")) app.movie.start(app.good, app.movie_path);
+  } else if (ImGui::Button("cancel")) {
+    app.movie.cancel();
+  }
+  ImGui::TextDisabled("%lldx%lld, %lld spp, %lld frames (the scene's [render] and camera); .mp4 or a folder of PNGs",
+                      static_cast<long long>(app.good.render.width), static_cast<long long>(app.good.render.height),
+                      static_cast<long long>(app.good.render.spp), static_cast<long long>(app.good.frame_count()));
+  if (mp.running || mp.finished || mp.cancelled || !mp.error.empty()) {
+    float f = mp.total > 0 ? static_cast<float>(mp.done) / static_cast<float>(mp.total) : 0.0f;
+    ImGui::ProgressBar(f, ImVec2(-1, 0), fmt::format("{}/{} frames, {:.0f} s", mp.done, mp.total, mp.elapsed_s).c_str());
+    if (mp.finished) ImGui::Text("written %s", mp.output.c_str());
+    if (mp.cancelled) ImGui::Text("cancelled");
+    if (!mp.error.empty()) ImGui::TextWrapped("movie failed: %s", mp.error.c_str());
+  }
+}
+
+void draw_overlay(App& app) {
+  ImDrawList* dl = ImGui::GetForegroundDrawList();
+  ImVec2 p(app.image_min.x + 8, app.image_min.y + 6);
+  auto error_box = [&](const std::string& title, const std::string& text) {
+    std::string s = title + "\n" + text;
+    ImVec2 size = ImGui::CalcTextSize(s.c_str(), nullptr, false, app.image_max.x - p.x - 16);
+    dl->AddRectFilled(ImVec2(p.x - 4, p.y - 2), ImVec2(p.x + size.x + 4, p.y + size.y + 2), IM_COL32(90, 10, 10, 220));
+    dl->AddText(nullptr, 0.0f, p, IM_COL32(255, 220, 210, 255), s.c_str(), nullptr, app.image_max.x - p.x - 16);
+    p.y += size.y + 8;
+  };
+  if (!app.reload_error.empty()) error_box("scene file invalid, keeping the last good scene:", app.reload_error);
+  if (!app.edit_error.empty()) error_box("this edit is not valid (not shown, not saved):", app.edit_error);
+  if (!app.status.error.empty()) error_box("cannot render:", app.status.error);
+  const WorkerStatus& w = app.status;
+  std::string info = fmt::format("{}x{}  {}  {} instances  UI {:.0f} fps", app.tex_w, app.tex_h,
+                                 w.samples == 0 ? std::string("preview") : fmt::format("{}/{} spp", w.samples, w.max_samples),
+                                 w.instances, app.ui_fps);
+  ImVec2 size = ImGui::CalcTextSize(info.c_str());
+  ImVec2 q(app.image_max.x - size.x - 8, app.image_max.y - size.y - 6);
+  dl->AddRectFilled(ImVec2(q.x - 4, q.y - 2), ImVec2(q.x + size.x + 4, q.y + size.y + 2), IM_COL32(0, 0, 0, 140));
+  dl->AddText(q, IM_COL32(220, 220, 220, 255), info.c_str());
+}
+
+}  // namespace tubule::viewer

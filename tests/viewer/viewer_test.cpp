@@ -1,0 +1,251 @@
+// Tests of the viewer layer that need no window: keyframing from the panel, the orbit camera, the
+// schema-driven panels (headless Dear ImGui: every schema key gets a widget) and the background
+// render worker (rebuilds only what a change touches; picking).
+#include "scene/scene_io.h"
+#include "viewer/orbit_camera.h"
+#include "viewer/param_keys.h"
+#include "viewer/param_panel.h"
+#include "viewer/render_worker.h"
+
+#include <gtest/gtest.h>
+#include <imgui.h>
+
+#include <chrono>
+#include <thread>
+
+namespace tubule::viewer {
+namespace {
+
+TEST(ParamKeys, KeyTurnsAConstantIntoATrackAndEditsSetTheKeyAtT) {
+  Param p(2.0);
+  set_param_at(p, 1.0, 3.0);  // a constant stays constant
+  EXPECT_FALSE(p.animated());
+  EXPECT_EQ(p.at(5.0), 3.0);
+  key_param_at(p, 1.0);
+  ASSERT_TRUE(p.animated());
+  EXPECT_TRUE(has_key_at(p, 1.0));
+  set_param_at(p, 3.0, 7.0);  // inserts a second key
+  ASSERT_EQ(p.track.keys().size(), 2u);
+  EXPECT_DOUBLE_EQ(p.at(2.0), 5.0);  // linear between (1, 3) and (3, 7)
+  set_param_at(p, 1.0, 1.0);         // replaces the key at t = 1
+  ASSERT_EQ(p.track.keys().size(), 2u);
+  EXPECT_DOUBLE_EQ(p.at(1.0), 1.0);
+  set_param_at(p, 0.5, 9.0);  // inserted before the first: keys stay in time order
+  ASSERT_EQ(p.track.keys().size(), 3u);
+  EXPECT_EQ(p.track.keys().front().t, 0.5);
+  remove_key_at(p, 0.5);
+  remove_key_at(p, 3.0);
+  ASSERT_TRUE(p.animated());
+  remove_key_at(p, 1.0);  // the last key: the constant it held
+  EXPECT_FALSE(p.animated());
+  EXPECT_DOUBLE_EQ(p.at(0.0), 1.0);
+  key_param_at(p, 0.0);
+  set_param_at(p, 2.0, 4.0);
+  make_constant(p, 1.0);
+  EXPECT_FALSE(p.animated());
+  EXPECT_DOUBLE_EQ(p.value, 2.5);
+}
+
+TEST(OrbitCamera, SeesWhatTheCameraItWasMadeFromSees) {
+  Camera c = look_at(Vec3(300, -200, 120), Vec3(10, 20, -5), Vec3(0, 0, 1), 0.6f, 0.0f, 2.0f);
+  OrbitCamera o = orbit_from(c);
+  Camera d = o.camera();
+  EXPECT_NEAR(glm::length(d.position - c.position), 0.0f, 1e-2f);
+  EXPECT_NEAR(glm::dot(d.forward, c.forward), 1.0f, 1e-5f);
+  EXPECT_NEAR(glm::length(o.target - Vec3(10, 20, -5)), 0.0f, 1e-2f);
+  EXPECT_EQ(d.aperture_nm, 2.0f);
+}
+
+TEST(OrbitCamera, OrbitKeepsTheTargetPanMovesItAcrossTheViewZoomApproaches) {
+  OrbitCamera o;
+  o.target = Vec3(1, 2, 3);
+  o.distance_nm = 200;
+  Vec3 before = o.position();
+  o.orbit(100, 40);
+  EXPECT_EQ(o.target, Vec3(1, 2, 3));
+  EXPECT_NEAR(glm::length(o.position() - o.target), 200.0f, 1e-3f);
+  EXPECT_GT(glm::length(o.position() - before), 10.0f);
+  for (int k = 0; k < 1000; ++k) o.orbit(0, 100);  // elevation is clamped below the pole
+  EXPECT_LT(o.elevation_rad, 1.56f);
+  Camera c = o.camera();
+  o.pan(50, 0, 500);
+  Vec3 moved = o.target - Vec3(1, 2, 3);
+  EXPECT_NEAR(glm::dot(moved, c.forward), 0.0f, 1e-3f);  // across the view, not along it
+  EXPECT_LT(glm::dot(moved, c.right), 0.0f);            // dragging right moves the scene right
+  o.zoom(2);
+  EXPECT_LT(o.distance_nm, 200.0f);
+  Vec3 t0 = o.target;
+  o.fly(1, 0, 0, 0.5f);
+  EXPECT_GT(glm::dot(o.target - t0, c.forward), 0.0f);
+}
+
+TEST(OrbitCamera, RecordedKeysReproduceTheViewAndStayInTimeOrder) {
+  OrbitCamera o;
+  o.target = Vec3(5, 0, 0);
+  o.distance_nm = 80;
+  o.azimuth_rad = 0.4f;
+  o.elevation_rad = 0.3f;
+  std::vector<CameraKey> keys;
+  insert_camera_key(keys, camera_key_of(o, 2.0));
+  insert_camera_key(keys, camera_key_of(o, 0.0));
+  insert_camera_key(keys, camera_key_of(o, 2.0));  // replaces
+  ASSERT_EQ(keys.size(), 2u);
+  EXPECT_EQ(keys[0].t_s, 0.0);
+  CameraParams p;
+  p.key = keys;
+  Camera c = camera_at(p, 1.0, Bounds{}, false);
+  EXPECT_NEAR(glm::length(c.position - o.position()), 0.0f, 1e-2f);
+  EXPECT_NEAR(c.fov_y_rad, o.fov_y_rad, 1e-5f);
+}
+
+// Headless Dear ImGui: a context with a font atlas and a display size is enough to run the widgets.
+class Headless {
+ public:
+  Headless() {
+    ImGui::CreateContext();
+    ImGuiIO& io = ImGui::GetIO();
+    io.IniFilename = nullptr;
+    io.DisplaySize = ImVec2(800, 20000);
+    io.DeltaTime = 1.0f / 60.0f;
+    unsigned char* pixels = nullptr;
+    int w = 0, h = 0;
+    io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
+  }
+  ~Headless() { ImGui::DestroyContext(); }
+  WidgetMap draw(Scene& scene, bool tabs, bool* changed = nullptr) {
+    WidgetMap map;
+    ImGui::NewFrame();
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImVec2(800, 20000));
+    ImGui::Begin("test");
+    bool c = scene_panels(scene, 0.5, &map, tabs);
+    if (changed) *changed = c;
+    ImGui::End();
+    ImGui::Render();
+    return map;
+  }
+};
+
+Scene example_scene() {
+  return read_scene_file(std::string(TUBULE_SOURCE_DIR) + "/scenes/default.toml").scene;
+}
+
+TEST(ParamPanel, EverySchemaKeyGetsAWidgetAndDrawingChangesNothing) {
+  Headless gui;
+  Scene scene = example_scene();
+  Scene before = scene;
+  std::vector<std::string> keys = schema_field_keys(scene);
+  ASSERT_GT(keys.size(), 60u);  // [scene], [assembly] with its states and transition, [render], [camera] and its keys
+  bool changed = true;
+  WidgetMap map;
+  for (int frame = 0; frame < 3; ++frame) map = gui.draw(scene, false, &changed);  // tree nodes open on frame 1
+  EXPECT_FALSE(changed);
+  EXPECT_TRUE(scene == before);
+  for (const auto& k : keys) EXPECT_TRUE(map.count(k)) << "no widget for " << k;
+  EXPECT_TRUE(map.count("render.exposure#key")) << "a Param has its key button";
+  EXPECT_TRUE(map.count("camera.key[2].fov_deg"));
+  // With tabs, one table at a time, and every table has a tab.
+  map = gui.draw(scene, true);
+  map = gui.draw(scene, true);
+  for (const char* t : {"tab:scene", "tab:assembly", "tab:molecule", "tab:render", "tab:camera"})
+    EXPECT_TRUE(map.count(t)) << t;
+}
+
+template <class F>
+bool wait_until(F&& ok, double seconds = 60.0) {
+  auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (ok()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+TEST(RenderWorker, RefinesAndRebuildsOnlyWhatAChangeTouches) {
+  Scene scene = example_scene();
+  scene.render.spp = 3;
+  RenderWorker worker;
+  ViewRequest req;
+  req.scene = scene;
+  req.t = 2.0;
+  req.width = 64;
+  req.height = 40;
+  worker.submit(req);
+  ASSERT_TRUE(wait_until([&] { return worker.status().up_to_date(); })) << worker.status().error;
+  WorkerStatus s = worker.status();
+  EXPECT_EQ(s.samples, 3);
+  EXPECT_EQ(s.model_builds, 1u);
+  EXPECT_EQ(s.library_builds, 1u);
+  EXPECT_GT(s.instances, 0u);
+  auto img = worker.take_image();
+  ASSERT_TRUE(img);
+  EXPECT_EQ(img->width, 64);
+  EXPECT_EQ(img->height, 40);
+
+  // A [render] value: no model or library rebuild, a new image.
+  req.scene.render.exposure = 3.0;
+  worker.submit(req);
+  ASSERT_TRUE(wait_until([&] { return worker.status().up_to_date(); }));
+  s = worker.status();
+  EXPECT_EQ(s.model_builds, 1u);
+  EXPECT_EQ(s.library_builds, 1u);
+  auto brighter = worker.take_image();
+  ASSERT_TRUE(brighter);
+  EXPECT_NE(brighter->rgb, img->rgb);
+
+  // A new time: the frame is evaluated again, nothing rebuilt.
+  req.t = 5.0;
+  worker.submit(req);
+  ASSERT_TRUE(wait_until([&] { return worker.status().up_to_date(); }));
+  EXPECT_EQ(worker.status().model_builds, 1u);
+
+  // A model parameter: the model is rebuilt, the library is not.
+  req.scene.assembly->count = 300;
+  worker.submit(req);
+  ASSERT_TRUE(wait_until([&] { return worker.status().up_to_date(); }));
+  s = worker.status();
+  EXPECT_EQ(s.model_builds, 2u);
+  EXPECT_EQ(s.library_builds, 1u);
+  EXPECT_LT(s.instances, 900u);
+
+  // [molecule]: the library is rebuilt, the model is not.
+  req.scene.molecule.lod_blob_below_px = 7.0;
+  worker.submit(req);
+  ASSERT_TRUE(wait_until([&] { return worker.status().up_to_date(); }));
+  s = worker.status();
+  EXPECT_EQ(s.model_builds, 2u);
+  EXPECT_EQ(s.library_builds, 2u);
+}
+
+TEST(RenderWorker, PicksTheMoleculeUnderAPixelAndReportsErrorsWithoutDying) {
+  Scene scene = example_scene();
+  scene.render.spp = 1;
+  RenderWorker worker;
+  ViewRequest req;
+  req.scene = scene;
+  req.t = 8.0;  // the sphere is complete
+  req.width = 80;
+  req.height = 60;
+  req.camera = look_at(Vec3(0, -400, 0), Vec3(0, 0, 0), Vec3(0, 0, 1), 0.5f, 0.0f, 0.0f);
+  worker.submit(req);
+  ASSERT_TRUE(wait_until([&] { return worker.status().up_to_date(); }));
+  worker.request_pick(40, 30);  // the centre: the sphere
+  std::optional<PickInfo> hit;
+  ASSERT_TRUE(wait_until([&] { return (hit = worker.take_pick()).has_value(); }));
+  EXPECT_GE(hit->instance, 0);
+  EXPECT_LT(hit->distance_nm, 400.0f);
+  worker.request_pick(0, 0);  // a corner: background
+  ASSERT_TRUE(wait_until([&] { return (hit = worker.take_pick()).has_value(); }));
+  EXPECT_EQ(hit->instance, -1);
+
+  // A structure that does not exist: an error in the status, the worker keeps running.
+  req.scene.molecule.structure = "/nonexistent/structure.pdb";
+  worker.submit(req);
+  ASSERT_TRUE(wait_until([&] { return !worker.status().error.empty(); }));
+  req.scene.molecule.structure.clear();
+  worker.submit(req);
+  ASSERT_TRUE(wait_until([&] { return worker.status().up_to_date() && worker.status().error.empty(); }));
+}
+
+}  // namespace
+}  // namespace tubule::viewer
