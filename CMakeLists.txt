@@ -39,6 +39,11 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_path(GEMMI_INCLUDE_DIR gemmi/mmread.hpp REQUIRED)
 find_package(TIFF REQUIRED)
+# viewer (`tubule view`): GLFW window, Dear ImGui 1.86 (static, GLFW and OpenGL3 backends inside), epoxy for GL
+find_package(glfw3 3.3 CONFIG REQUIRED)  # target `glfw`
+find_package(OpenGL REQUIRED COMPONENTS OpenGL)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 
 add_subdirectory(src)
 add_subdirectory(apps)
