@@ -27,7 +27,7 @@ tubule_layer(dynamics
   DEPS tubule::anim)
 
 tubule_layer(fiber
-  SOURCES fiber/fiber.cpp
+  SOURCES fiber/fiber.cpp fiber/voxel_mask.cpp fiber/compartment.cpp fiber/network.cpp
   DEPS tubule::anim
   PRIVATE_DEPS TIFF::TIFF)
 

@@ -8,6 +8,7 @@ add_executable(tubule_tests
   dynamics_test.cpp
   cap_test.cpp
   fiber_spline_test.cpp
+  fiber_walk_test.cpp
   lattice_test.cpp)
 target_link_libraries(tubule_tests PRIVATE tubule::export tubule::model tubule::dynamics tubule::cap tubule::lattice GTest::gtest GTest::gtest_main)
 tubule_set_options(tubule_tests)

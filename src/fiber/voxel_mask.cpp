@@ -1,0 +1,207 @@
+#include "fiber/voxel_mask.h"
+
+#include "core/error.h"
+
+#include <tiffio.h>
+
+#include <cstdarg>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <string>
+
+namespace tubule {
+namespace {
+
+// libtiff reports problems through handlers; collect the first message per open file instead of
+// letting libtiff print to stderr (per-file handlers, libtiff >= 4.5, so no global state changes).
+int collect_message(TIFF*, void* user_data, const char* module, const char* fmt, va_list ap) {
+  auto* out = static_cast<std::string*>(user_data);
+  if (out->empty()) {
+    char buf[512];
+    std::vsnprintf(buf, sizeof buf, fmt, ap);
+    *out = module ? fmt::format("{}: {}", module, buf) : std::string(buf);
+  }
+  return 1;
+}
+int ignore_message(TIFF*, void*, const char*, const char*, va_list) { return 1; }
+
+struct TiffFile {
+  TIFF* tif = nullptr;
+  std::string message;
+  TiffFile(const std::filesystem::path& path, const char* mode) {
+    TIFFOpenOptions* opts = TIFFOpenOptionsAlloc();
+    TIFFOpenOptionsSetErrorHandlerExtR(opts, collect_message, &message);
+    TIFFOpenOptionsSetWarningHandlerExtR(opts, ignore_message, nullptr);
+    tif = TIFFOpenExt(path.c_str(), mode, opts);
+    TIFFOpenOptionsFree(opts);
+  }
+  ~TiffFile() {
+    if (tif) TIFFClose(tif);
+  }
+  TiffFile(const TiffFile&) = delete;
+  TiffFile& operator=(const TiffFile&) = delete;
+};
+
+// Checks the raw values are binary and turns them into 0/1.
+void binarise(const std::filesystem::path& path, const std::vector<std::uint32_t>& values, VoxelMask& mask) {
+  std::uint32_t fg = 0;
+  std::size_t fg_at = 0;
+  mask.inside.assign(values.size(), 0);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    std::uint32_t v = values[i];
+    if (v == 0) continue;
+    if (fg == 0) {
+      fg = v;
+      fg_at = i;
+    } else if (v != fg) {
+      auto voxel = [&](std::size_t k) {
+        auto kk = static_cast<std::int64_t>(k);
+        return fmt::format("({}, {}, {})", kk % mask.size_x, (kk / mask.size_x) % mask.size_y,
+                           kk / (mask.size_x * mask.size_y));
+      };
+      throw InputError({path.string()},
+                       fmt::format("mask is not binary: voxel {} (x, y, z) has value {} but voxel {} has {}; a mask "
+                                   "may hold only 0 (outside) and one other value (inside)",
+                                   voxel(i), v, voxel(fg_at), fg));
+    }
+    mask.inside[i] = 1;
+  }
+}
+
+}  // namespace
+
+VoxelMask read_mask_tiff(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InputError({path.string()}, "cannot open the mask file (does it exist, and is it a file?)");
+  TiffFile f(path, "r");
+  if (!f.tif)
+    throw InputError({path.string()}, fmt::format("cannot read the mask as TIFF{}",
+                                                  f.message.empty() ? "" : ": " + f.message));
+  VoxelMask mask;
+  std::vector<std::uint32_t> values;
+  std::int64_t page = 0;
+  do {
+    std::uint32_t w = 0, h = 0;
+    std::uint16_t bits = 1, spp = 1, format = SAMPLEFORMAT_UINT;
+    TIFFGetField(f.tif, TIFFTAG_IMAGEWIDTH, &w);
+    TIFFGetField(f.tif, TIFFTAG_IMAGELENGTH, &h);
+    TIFFGetFieldDefaulted(f.tif, TIFFTAG_BITSPERSAMPLE, &bits);
+    TIFFGetFieldDefaulted(f.tif, TIFFTAG_SAMPLESPERPIXEL, &spp);
+    TIFFGetFieldDefaulted(f.tif, TIFFTAG_SAMPLEFORMAT, &format);
+    if (w == 0 || h == 0) throw InputError({path.string()}, fmt::format("page {} of the mask is empty", page));
+    if (spp != 1 || (bits != 1 && bits != 8 && bits != 16) || format != SAMPLEFORMAT_UINT)
+      throw InputError({path.string()},
+                       fmt::format("page {} of the mask has {} samples of {} bits per pixel: a mask must be one channel "
+                                   "of 1, 8 or 16 bit unsigned integers",
+                                   page, spp, bits));
+    if (TIFFIsTiled(f.tif)) throw InputError({path.string()}, "tiled TIFF masks are not supported (write it in strips)");
+    if (page == 0) {
+      mask.size_x = w;
+      mask.size_y = h;
+    } else if (w != mask.size_x || h != mask.size_y) {
+      throw InputError({path.string()}, fmt::format("page {} of the mask is {} x {} pixels but page 0 is {} x {}: every "
+                                                    "slice of a stack must have the same size",
+                                                    page, w, h, mask.size_x, mask.size_y));
+    }
+    std::vector<unsigned char> line(static_cast<std::size_t>(TIFFScanlineSize(f.tif)));
+    for (std::uint32_t y = 0; y < h; ++y) {
+      if (TIFFReadScanline(f.tif, line.data(), y, 0) < 0)
+        throw InputError({path.string()}, fmt::format("cannot read row {} of page {} of the mask{}", y, page,
+                                                      f.message.empty() ? "" : ": " + f.message));
+      for (std::uint32_t x = 0; x < w; ++x) {
+        std::uint32_t v = 0;
+        if (bits == 8) v = line[x];
+        else if (bits == 16) v = reinterpret_cast<const std::uint16_t*>(line.data())[x];
+        else v = (line[x / 8] >> (7 - x % 8)) & 1u;
+        values.push_back(v);
+      }
+    }
+    ++page;
+    if (page > 100000) throw InputError({path.string()}, "the mask has more than 100000 pages");
+  } while (TIFFReadDirectory(f.tif));
+  mask.size_z = page;
+  binarise(path, values, mask);
+  return mask;
+}
+
+VoxelMask read_mask_raw(const std::filesystem::path& path, std::int64_t size_x, std::int64_t size_y,
+                        std::int64_t size_z) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InputError({path.string()}, "cannot open the mask file (does it exist, and is it a file?)");
+  if (size_x <= 0 || size_y <= 0 || size_z <= 0)
+    throw InputError({path.string()}, "a raw mask needs its size (size_x, size_y, size_z) in the scene");
+  auto bytes = static_cast<std::int64_t>(std::filesystem::file_size(path, ec));
+  std::int64_t want = size_x * size_y * size_z;
+  if (ec || bytes != want)
+    throw InputError({path.string()}, fmt::format("the raw mask file has {} bytes but the scene gives its size as {} x {} "
+                                                  "x {} = {} voxels (one byte each)",
+                                                  bytes, size_x, size_y, size_z, want));
+  std::ifstream in(path, std::ios::binary);
+  std::vector<char> raw(static_cast<std::size_t>(want));
+  if (!in.read(raw.data(), want)) throw InputError({path.string()}, "cannot read the mask file");
+  VoxelMask mask;
+  mask.size_x = size_x;
+  mask.size_y = size_y;
+  mask.size_z = size_z;
+  std::vector<std::uint32_t> values(raw.size());
+  for (std::size_t i = 0; i < raw.size(); ++i) values[i] = static_cast<unsigned char>(raw[i]);
+  binarise(path, values, mask);
+  return mask;
+}
+
+void write_mask_tiff(const VoxelMask& mask, const std::filesystem::path& path) {
+  TUBULE_CHECK_EQ(static_cast<std::int64_t>(mask.inside.size()), mask.count());
+  TiffFile f(path, "w");
+  if (!f.tif) throw InputError({path.string()}, fmt::format("cannot write the mask{}", f.message.empty() ? "" : ": " + f.message));
+  std::vector<unsigned char> line(static_cast<std::size_t>(mask.size_x));
+  for (std::int64_t z = 0; z < mask.size_z; ++z) {
+    TIFFSetField(f.tif, TIFFTAG_IMAGEWIDTH, static_cast<std::uint32_t>(mask.size_x));
+    TIFFSetField(f.tif, TIFFTAG_IMAGELENGTH, static_cast<std::uint32_t>(mask.size_y));
+    TIFFSetField(f.tif, TIFFTAG_BITSPERSAMPLE, 8);
+    TIFFSetField(f.tif, TIFFTAG_SAMPLESPERPIXEL, 1);
+    TIFFSetField(f.tif, TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_MINISBLACK);
+    TIFFSetField(f.tif, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG);
+    TIFFSetField(f.tif, TIFFTAG_COMPRESSION, COMPRESSION_PACKBITS);
+    TIFFSetField(f.tif, TIFFTAG_ROWSPERSTRIP, static_cast<std::uint32_t>(mask.size_y));
+    TIFFSetField(f.tif, TIFFTAG_SUBFILETYPE, FILETYPE_PAGE);
+    TIFFSetField(f.tif, TIFFTAG_PAGENUMBER, static_cast<std::uint16_t>(z), static_cast<std::uint16_t>(mask.size_z));
+    for (std::int64_t y = 0; y < mask.size_y; ++y) {
+      for (std::int64_t x = 0; x < mask.size_x; ++x) line[static_cast<std::size_t>(x)] = mask.at(x, y, z) ? 255 : 0;
+      if (TIFFWriteScanline(f.tif, line.data(), static_cast<std::uint32_t>(y), 0) < 0)
+        throw InputError({path.string()}, fmt::format("cannot write the mask{}", f.message.empty() ? "" : ": " + f.message));
+    }
+    if (!TIFFWriteDirectory(f.tif)) throw InputError({path.string()}, "cannot write the mask");
+  }
+}
+
+VoxelMask synthetic_cell_mask(std::int64_t size_x, std::int64_t size_y, std::int64_t size_z) {
+  VoxelMask m;
+  m.size_x = size_x;
+  m.size_y = size_y;
+  m.size_z = size_z;
+  m.inside.assign(static_cast<std::size_t>(m.count()), 0);
+  // In grid units: outer ellipsoid filling the grid but for one voxel of margin, slightly flattened on
+  // top (a cell spread on a cover slip); nucleus off-centre towards +x.
+  DVec3 c(0.5 * size_x, 0.5 * size_y, 0.5 * size_z);
+  DVec3 r_cell(0.5 * size_x - 1.0, 0.5 * size_y - 1.0, 0.5 * size_z - 0.5);
+  DVec3 c_nuc = c + DVec3(0.18 * size_x, 0.0, 0.0);
+  DVec3 r_nuc(0.16 * size_x, 0.2 * size_y, 0.35 * size_z);
+  for (std::int64_t z = 0; z < size_z; ++z)
+    for (std::int64_t y = 0; y < size_y; ++y)
+      for (std::int64_t x = 0; x < size_x; ++x) {
+        DVec3 p(x + 0.5, y + 0.5, z + 0.5);
+        DVec3 q = (p - c) / r_cell;
+        // Flattening: the cell gets thinner towards its rim (a lens rather than an ellipsoid).
+        double rim = q.x * q.x + q.y * q.y;
+        bool in_cell = rim + q.z * q.z * (1.0 + 1.5 * rim) <= 1.0;
+        DVec3 n = (p - c_nuc) / r_nuc;
+        bool in_nucleus = glm::dot(n, n) <= 1.0;
+        m.inside[static_cast<std::size_t>((z * size_y + y) * size_x + x)] = (in_cell && !in_nucleus) ? 1 : 0;
+      }
+  return m;
+}
+
+}  // namespace tubule
