@@ -5,9 +5,10 @@ add_executable(tubule
   tubule/cmd_simulate.cpp
   tubule/cmd_fit.cpp
   tubule/cmd_schema.cpp
+  tubule/cmd_lattice.cpp
   tubule/cmd_info.cpp
   tubule/cmd_render.cpp)
-target_link_libraries(tubule PRIVATE tubule::export tubule::model tubule::dynamics tubule::molecule tubule::render CLI11::CLI11)
+target_link_libraries(tubule PRIVATE tubule::export tubule::model tubule::lattice tubule::dynamics tubule::molecule tubule::render CLI11::CLI11)
 tubule_set_options(tubule)
 # The built-in default scene of `tubule render`: scenes/default.toml embedded as a string.
 file(READ ${PROJECT_SOURCE_DIR}/scenes/default.toml TUBULE_DEFAULT_SCENE)

@@ -50,7 +50,7 @@ tubule_layer(model
   DEPS tubule::scene)
 
 tubule_layer(export
-  SOURCES export/instance_csv.cpp
+  SOURCES export/instance_csv.cpp export/structure_writer.cpp
   DEPS tubule::model)
 
 # gemmi is header-only and slow to compile: only molecule/structure_gemmi.cpp includes it.

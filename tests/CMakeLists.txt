@@ -9,8 +9,9 @@ add_executable(tubule_tests
   cap_test.cpp
   fiber_spline_test.cpp
   fiber_walk_test.cpp
-  lattice_test.cpp)
-target_link_libraries(tubule_tests PRIVATE tubule::export tubule::model tubule::dynamics tubule::cap tubule::lattice GTest::gtest GTest::gtest_main)
+  lattice_test.cpp
+  structure_writer_test.cpp)
+target_link_libraries(tubule_tests PRIVATE tubule::export tubule::model tubule::dynamics tubule::cap tubule::lattice tubule::molecule GTest::gtest GTest::gtest_main)
 tubule_set_options(tubule_tests)
 target_compile_definitions(tubule_tests PRIVATE
   TUBULE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   tubule::cli::add_validate_command(app, global);
   tubule::cli::add_export_command(app, global);
   tubule::cli::add_schema_command(app, global);
+  tubule::cli::add_lattice_command(app, global);
   tubule::cli::add_simulate_command(app, global);
   tubule::cli::add_fit_command(app, global);
   tubule::cli::add_info_command(app, global);

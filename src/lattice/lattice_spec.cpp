@@ -97,8 +97,10 @@ std::string describe_geometry(const LatticeGeometry& g) {
                                                       : "A-lattice, no seam";
   std::string pitch = std::isinf(g.supertwist_pitch_nm)
                           ? std::string("none (protofilaments parallel to the axis)")
-                          : fmt::format("{:+.2f} um ({}-handed)", g.supertwist_pitch_nm / 1000.0,
-                                        g.supertwist_right_handed() ? "right" : "left");
+                          : fmt::format("{:.2f} um, {}-handed (Chretien-Wade sign {})",
+                                        std::abs(g.supertwist_pitch_nm) / 1000.0,
+                                        g.supertwist_right_handed() ? "right" : "left",
+                                        g.supertwist_pitch_nm > 0 ? "+" : "-");
   std::string out;
   out += fmt::format("lattice {}_{} (Chretien-Wade accommodation, d = {} nm, R13 = {} nm)\n", g.protofilaments,
                      g.start, g.spec.dimer_length_nm, g.spec.radius_nm);
@@ -118,7 +120,7 @@ std::string describe_geometry(const LatticeGeometry& g) {
   out += fmt::format("  monomer_axial_nm       {:.4f}   axial advance per monomer along a protofilament\n",
                      g.monomer_axial_nm);
   out += fmt::format("  monomer_azimuth_deg    {:+.5f} azimuth advance per monomer along a protofilament\n",
-                     rad_to_deg(g.monomer_azimuth_rad));
+                     rad_to_deg(g.monomer_azimuth_rad) + 0.0);
   return out;
 }
 

@@ -1,0 +1,193 @@
+#include "export/structure_writer.h"
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <set>
+#include <vector>
+
+namespace tubule {
+
+std::string hybrid36(int width, long long value, const char* what) {
+  TUBULE_CHECK(width >= 1 && width <= 8);
+  long long pow10 = 1, pow36 = 1;
+  for (int k = 0; k < width; ++k) pow10 *= 10;
+  for (int k = 1; k < width; ++k) pow36 *= 36;
+  if (value < 0) throw InputError({}, fmt::format("{} {} is negative and has no hybrid-36 form", what, value));
+  if (value < pow10) return fmt::format("{:>{}}", value, width);
+  auto encode = [&](long long v, const char* digits) {
+    std::string s(static_cast<std::size_t>(width), '0');
+    for (int k = width - 1; k >= 0; --k) {
+      s[static_cast<std::size_t>(k)] = digits[v % 36];
+      v /= 36;
+    }
+    return s;
+  };
+  long long v = value - pow10;
+  if (v < 26 * pow36) return encode(v + 10 * pow36, "0123456789ABCDEFGHIJKLMNOPQRSTUVWXYZ");
+  v -= 26 * pow36;
+  if (v < 26 * pow36) return encode(v + 10 * pow36, "0123456789abcdefghijklmnopqrstuvwxyz");
+  throw InputError({}, fmt::format("{} {} is too large for the PDB format's {} columns even in hybrid-36 (at most {}): "
+                                   "export as mmCIF (--format cif) instead",
+                                   what, value, width, pow10 + 52 * pow36 - 1));
+}
+
+namespace {
+
+constexpr char kChainLetters[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
+
+char chain_letter(std::int32_t pf) {
+  if (pf < 0) return 'A';
+  return kChainLetters[static_cast<std::size_t>(pf) % (sizeof(kChainLetters) - 1)];
+}
+
+const char* residue_name(Subunit s) {
+  switch (s) {
+    case Subunit::Alpha: return "TUA";
+    case Subunit::Beta: return "TUB";
+    default: return "UNK";
+  }
+}
+
+double b_factor(Nucleotide n) {
+  switch (n) {
+    case Nucleotide::Gdp: return 0.0;
+    case Nucleotide::Gtp: return 1.0;
+    default: return 0.5;
+  }
+}
+
+// Atom order and residue numbers.
+struct AtomPlan {
+  std::vector<std::size_t> order;   // frame indices, sorted by (mt, pf, residue)
+  std::vector<long long> residue;   // per frame index
+  bool several_mts = false;
+};
+
+AtomPlan plan_atoms(const Frame& f) {
+  AtomPlan plan;
+  std::size_t n = f.size();
+  plan.residue.resize(n);
+  std::int32_t first_mt = n ? f.mt[0] : 0;
+  long long running = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (f.mt[k] != first_mt) plan.several_mts = true;
+    if (f.row[k] >= 0) {
+      plan.residue[k] = 2LL * f.row[k] + (f.subunit[k] == Subunit::Beta ? 2 : 1);
+    } else {
+      plan.residue[k] = ++running;
+    }
+  }
+  plan.order.resize(n);
+  std::iota(plan.order.begin(), plan.order.end(), std::size_t{0});
+  std::stable_sort(plan.order.begin(), plan.order.end(), [&](std::size_t a, std::size_t b) {
+    if (f.mt[a] != f.mt[b]) return f.mt[a] < f.mt[b];
+    if (f.pf[a] != f.pf[b]) return f.pf[a] < f.pf[b];
+    return plan.residue[a] < plan.residue[b];
+  });
+  return plan;
+}
+
+// A coordinate in Angstrom in exactly 8 columns, with as many of 3 decimals as fit.
+void format_coordinate(fmt::memory_buffer& buf, double x_a) {
+  for (int decimals = 3; decimals >= 0; --decimals) {
+    std::string s = fmt::format("{:8.{}f}", x_a, decimals);
+    if (s.size() == 8) {
+      buf.append(s);
+      return;
+    }
+  }
+  throw InputError({}, fmt::format("coordinate {} A does not fit the PDB format's 8 columns (at most 1 mm from the "
+                                   "origin): export as mmCIF (--format cif) instead",
+                                   x_a));
+}
+
+}  // namespace
+
+void write_structure_pdb(const Frame& f, std::ostream& out) {
+  AtomPlan plan = plan_atoms(f);
+  out << "REMARK   1 TUBULE PSEUDO-ATOM MODEL: ONE CA PER TUBULIN MONOMER (TUA ALPHA, TUB BETA).\n"
+         "REMARK   1 CHAIN = PROTOFILAMENT (A = PF 0); RESIDUE = 2 ROW + 1 (ALPHA), 2 ROW + 2 (BETA).\n"
+         "REMARK   1 SEGID = MICROTUBULE; B-FACTOR = NUCLEOTIDE (0 GDP, 1 GTP, 0.5 NONE).\n"
+         "REMARK   1 SERIALS > 99999 AND RESIDUES > 9999 ARE HYBRID-36; COORDINATES BEYOND 999.999 A\n"
+         "REMARK   1 KEEP FEWER DECIMALS TO FIT 8 COLUMNS. MMCIF (--format cif) HAS NO SUCH LIMITS.\n";
+  if (plan.several_mts)
+    out << "REMARK   1 SEVERAL MICROTUBULES: CHAINS REPEAT, TOLD APART BY SEGID ONLY; PREFER MMCIF.\n";
+  fmt::memory_buffer buf;
+  long long serial = 0;
+  for (std::size_t j = 0; j < plan.order.size(); ++j) {
+    std::size_t k = plan.order[j];
+    buf.clear();
+    char chain = chain_letter(f.pf[k]);
+    std::string seg = f.mt[k] >= 0 ? hybrid36(4, f.mt[k], "microtubule index") : std::string();
+    seg.erase(0, seg.find_first_not_of(' '));  // segID is left-justified
+    fmt::format_to(std::back_inserter(buf), "ATOM  {}  CA  {} {}{}    ", hybrid36(5, ++serial, "atom serial"),
+                   residue_name(f.subunit[k]), chain, hybrid36(4, plan.residue[k], "residue number"));
+    format_coordinate(buf, 10.0 * f.px[k]);
+    format_coordinate(buf, 10.0 * f.py[k]);
+    format_coordinate(buf, 10.0 * f.pz[k]);
+    fmt::format_to(std::back_inserter(buf), "{:6.2f}{:6.2f}      {:<4} C\n", 1.0, b_factor(f.nucleotide[k]), seg);
+    bool chain_ends = j + 1 == plan.order.size() || f.mt[plan.order[j + 1]] != f.mt[k] ||
+                      chain_letter(f.pf[plan.order[j + 1]]) != chain;
+    if (chain_ends) {
+      fmt::format_to(std::back_inserter(buf), "TER   {}      {} {}{}\n", hybrid36(5, ++serial, "atom serial"),
+                     residue_name(f.subunit[k]), chain, hybrid36(4, plan.residue[k], "residue number"));
+    }
+    out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+  }
+  out << "END\n";
+}
+
+void write_structure_cif(const Frame& f, std::ostream& out) {
+  AtomPlan plan = plan_atoms(f);
+  out << "data_tubule\n"
+         "# tubule pseudo-atom model: one CA per tubulin monomer (TUA alpha, TUB beta); chain = protofilament\n"
+         "# (A = pf 0, with the microtubule index appended when there are several); residue = 2 row + 1\n"
+         "# (alpha), 2 row + 2 (beta); B_iso = nucleotide (0 GDP, 1 GTP, 0.5 none).\n"
+         "loop_\n"
+         "_atom_site.group_PDB\n"
+         "_atom_site.id\n"
+         "_atom_site.type_symbol\n"
+         "_atom_site.label_atom_id\n"
+         "_atom_site.label_alt_id\n"
+         "_atom_site.label_comp_id\n"
+         "_atom_site.label_asym_id\n"
+         "_atom_site.label_entity_id\n"
+         "_atom_site.label_seq_id\n"
+         "_atom_site.pdbx_PDB_ins_code\n"
+         "_atom_site.Cartn_x\n"
+         "_atom_site.Cartn_y\n"
+         "_atom_site.Cartn_z\n"
+         "_atom_site.occupancy\n"
+         "_atom_site.B_iso_or_equiv\n"
+         "_atom_site.auth_seq_id\n"
+         "_atom_site.auth_asym_id\n"
+         "_atom_site.pdbx_PDB_model_num\n";
+  fmt::memory_buffer buf;
+  long long serial = 0;
+  for (std::size_t k : plan.order) {
+    buf.clear();
+    std::string chain(1, chain_letter(f.pf[k]));
+    if (plan.several_mts && f.mt[k] >= 0) chain += std::to_string(f.mt[k]);
+    int entity = f.subunit[k] == Subunit::Beta ? 2 : 1;
+    fmt::format_to(std::back_inserter(buf), "ATOM {} C CA . {} {} {} {} ? {:.3f} {:.3f} {:.3f} 1.00 {:.2f} {} {} 1\n",
+                   ++serial, residue_name(f.subunit[k]), chain, entity, plan.residue[k], 10.0 * f.px[k],
+                   10.0 * f.py[k], 10.0 * f.pz[k], b_factor(f.nucleotide[k]), plan.residue[k], chain);
+    out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+  }
+  out << "#\n";
+}
+
+void write_structure_file(const Frame& frame, const std::filesystem::path& path, StructureFormat format) {
+  write_file_atomically(path, [&](std::ostream& out) {
+    if (format == StructureFormat::Pdb) write_structure_pdb(frame, out);
+    else write_structure_cif(frame, out);
+  });
+}
+
+}  // namespace tubule

@@ -1,0 +1,42 @@
+// Writing a Frame as a coarse structure that PyMOL, ChimeraX or gemmi open: one pseudo-atom (CA) per
+// instance (tubulin monomer), in PDB or mmCIF text written here (no gemmi on the write path).
+//
+// Mapping (same in both formats):
+//   residue name  TUA (alpha-tubulin), TUB (beta-tubulin), UNK (other instances)
+//   chain         by protofilament: A, B, C, ... (pf 0, 1, 2, ...); instances without a pf: chain A
+//   residue       2 row + 1 for alpha, 2 row + 2 for beta (one residue per monomer, numbered along the
+//                 protofilament from its minus end); instances without a row: their order, from 1
+//   B-factor      nucleotide: 0 = GDP, 1 = GTP, 0.5 = none
+//   microtubule   PDB: segID (columns 73-76); mmCIF: chain name <pf letter><mt> when the frame holds
+//                 more than one microtubule (ChimeraX ignores segID, so prefer mmCIF for those)
+// Atoms are written sorted by (mt, pf, residue), each chain contiguous and closed by TER (PDB).
+//
+// PDB's fixed columns and how their limits are handled (say so in REMARKs of the file):
+//   atom serial (5 columns) and residue number (4 columns) use hybrid-36 beyond 99999 / 9999
+//   (Grosse-Kunstleve et al., the scheme of cctbx and the wwPDB for large structures; gemmi and
+//   PyMOL read it): up to 87,440,031 atoms and 2,436,111 residues per chain; beyond that the PDB
+//   writer refuses with an error that says to use mmCIF.
+//   coordinates (8 columns, Angstrom) keep 3 decimals while they fit (|x| < 1000 A) and drop decimals
+//   as needed (0.1 A at |x| < 100,000 A = 10 um, 1 A up to 1 mm); mmCIF always keeps 3 decimals.
+// mmCIF has none of these limits.
+#pragma once
+
+#include "anim/frame.h"
+
+#include <filesystem>
+#include <ostream>
+#include <string>
+
+namespace tubule {
+
+enum class StructureFormat { Pdb, Cif };
+
+// Hybrid-36 encoding of a non-negative integer in `width` characters (right-justified decimal below
+// 10^width); throws InputError naming `what` when the value does not fit.
+std::string hybrid36(int width, long long value, const char* what = "number");
+
+void write_structure_pdb(const Frame& frame, std::ostream& out);
+void write_structure_cif(const Frame& frame, std::ostream& out);
+void write_structure_file(const Frame& frame, const std::filesystem::path& path, StructureFormat format);  // atomic
+
+}  // namespace tubule
