@@ -33,6 +33,14 @@ Fiber curved_fiber(double length_nm, int salt = 0) {
   return Fiber::through_points(pts);
 }
 
+// User + system CPU seconds of the whole process (all threads) so far.
+double process_cpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  auto sec = [](const timeval& v) { return static_cast<double>(v.tv_sec) + 1e-6 * static_cast<double>(v.tv_usec); };
+  return sec(u.ru_utime) + sec(u.ru_stime);
+}
+
 double peak_rss_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -97,7 +105,9 @@ void BM_LatticeLay300x30um(benchmark::State& state) {
   std::vector<Fiber> fibers;
   for (int m = 0; m < 300; ++m) fibers.push_back(curved_fiber(30000.0, m));
   std::size_t dimers = 0, slot_bytes = 0;
+  double cpu_s = 0.0;
   for (auto _ : state) {
+    double cpu0 = process_cpu_s();
     std::vector<MicrotubuleLattice> lattices(fibers.size());
     parallel_for(fibers.size(), 1, [&](std::size_t b, std::size_t e) {
       for (std::size_t m = b; m < e; ++m) lattices[m] = MicrotubuleLattice(g, fibers[m].length_nm());
@@ -117,9 +127,12 @@ void BM_LatticeLay300x30um(benchmark::State& state) {
       benchmark::DoNotOptimize(f.px.data());
     }
     benchmark::DoNotOptimize(lattices.data());
+    cpu_s += process_cpu_s() - cpu0;
   }
   state.counters["dimers"] = static_cast<double>(dimers);
   state.counters["dimers/s"] = benchmark::Counter(static_cast<double>(dimers) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["cpu_s"] = cpu_s;  // all threads: dimers / cpu_s is the rate per core
+  state.counters["dimers_per_cpu_s"] = static_cast<double>(dimers) * state.iterations() / cpu_s;
   state.counters["slot_MB"] = static_cast<double>(slot_bytes) / 1e6;
   state.counters["peak_rss_MB"] = peak_rss_mb();
 }

@@ -9,6 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -107,6 +111,30 @@ TEST(StructureWriter, GemmiReadsPdbAndCif) {
     }
     EXPECT_EQ(total, f.size());
   }
+}
+
+// PyMOL itself (installed by scripts/install-deps.sh; skipped where absent) opens both files with every
+// monomer, the protofilament chains and the alpha/beta residue names.
+TEST(StructureWriter, PymolOpensPdbAndCif) {
+  if (std::system("PATH=/usr/bin:/bin:$PATH command -v pymol > /dev/null 2>&1") != 0) GTEST_SKIP() << "pymol not installed";
+  Frame f = lattice_frame(100.0);
+  auto pdb = temp_file("tubule_pymol_pdb.pdb"), cif = temp_file("tubule_pymol_cif.cif");
+  write_structure_file(f, pdb, StructureFormat::Pdb);
+  write_structure_file(f, cif, StructureFormat::Cif);
+  // The Debian wrapper runs `python3 -m pymol`: put the system python first.
+  std::string cmd = "PATH=/usr/bin:/bin:$PATH pymol -cq " + pdb.string() + " " + cif.string() +
+                    " -d 'for o in cmd.get_object_list(): print(\"OBJ\", o, cmd.count_atoms(o), "
+                    "cmd.count_atoms(o + \" and resn TUB\"), \"\".join(cmd.get_chains(o)))' 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  pclose(p);
+  std::string want = fmt::format("{} {} ABCDEFGHIJKLM", f.size(), f.size() / 2);
+  EXPECT_NE(out.find("OBJ tubule_pymol_pdb " + want), std::string::npos) << out;
+  EXPECT_NE(out.find("OBJ tubule_pymol_cif " + want), std::string::npos) << out;
+  EXPECT_EQ(out.find("Error"), std::string::npos) << out;
 }
 
 TEST(StructureWriter, LargeMicrotubuleUsesHybrid36AndStaysReadable) {

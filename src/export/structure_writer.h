@@ -13,9 +13,11 @@
 //
 // PDB's fixed columns and how their limits are handled (say so in REMARKs of the file):
 //   atom serial (5 columns) and residue number (4 columns) use hybrid-36 beyond 99999 / 9999
-//   (Grosse-Kunstleve et al., the scheme of cctbx and the wwPDB for large structures; gemmi and
-//   PyMOL read it): up to 87,440,031 atoms and 2,436,111 residues per chain; beyond that the PDB
-//   writer refuses with an error that says to use mmCIF.
+//   (Grosse-Kunstleve et al., the scheme of cctbx and the wwPDB for large structures; gemmi decodes
+//   it): up to 87,440,031 atoms and 2,436,111 residues per chain; beyond that the PDB writer refuses
+//   with an error that says to use mmCIF. PyMOL 2.5 loads such a file with every atom, chain and
+//   coordinate but does not decode hybrid-36: its atom ids past 99999 and residue numbers past 9999
+//   (a protofilament longer than ~40 um) come out wrong there; mmCIF loads completely (checked).
 //   coordinates (8 columns, Angstrom) keep 3 decimals while they fit (|x| < 1000 A) and drop decimals
 //   as needed (0.1 A at |x| < 100,000 A = 10 um, 1 A up to 1 mm); mmCIF always keeps 3 decimals.
 // mmCIF has none of these limits.

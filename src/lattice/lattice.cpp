@@ -41,27 +41,33 @@ MicrotubuleLattice::MicrotubuleLattice(const LatticeGeometry& geometry, double l
     max_rows_ = std::max(max_rows_, r);
   }
 
+  // Row-major: per row, every protofilament that reaches it. Along a protofilament consecutive rows
+  // are 2 a apart; protofilaments differ by at most one row, so only the last row is partial.
   std::size_t total = 0;
-  for (int r : rows_) total += static_cast<std::size_t>(r);
-  pf_.reserve(total);
-  row_.reserve(total);
-  s_.reserve(total);
-  row_start_.reserve(static_cast<std::size_t>(max_rows_) + 1);
-  // Row-major: per row, every protofilament that reaches it. The dimer centre is at k + 1/2; along a
-  // protofilament consecutive rows are 2 a apart, so s is computed incrementally.
-  std::vector<double> u_centre(static_cast<std::size_t>(n));
+  int min_rows = max_rows_;
+  for (int r : rows_) total += static_cast<std::size_t>(r), min_rows = std::min(min_rows, r);
+  pf_.resize(total);
+  row_.resize(total);
+  s_.resize(total);
+  row_start_.resize(static_cast<std::size_t>(max_rows_) + 1);
+  std::vector<double> u_centre(static_cast<std::size_t>(n));  // dimer centre of row 0: k + 1/2
   for (int p = 0; p < n; ++p) u_centre[static_cast<std::size_t>(p)] = monomer_u(p, g_.alpha_parity(p)) + half;
+  std::size_t i = 0;
   for (int r = 0; r < max_rows_; ++r) {
-    row_start_.push_back(pf_.size());
+    row_start_[static_cast<std::size_t>(r)] = i;
+    const double du = 2.0 * a * r;
+    const bool full = r < min_rows;
     for (int p = 0; p < n; ++p) {
-      if (r >= rows_[static_cast<std::size_t>(p)]) continue;
-      double u = u_centre[static_cast<std::size_t>(p)] + 2.0 * a * r;
-      pf_.push_back(static_cast<std::uint8_t>(p));
-      row_.push_back(r);
-      s_.push_back(static_cast<float>(s_of_u(u)));
+      if (!full && r >= rows_[static_cast<std::size_t>(p)]) continue;
+      double u = u_centre[static_cast<std::size_t>(p)] + du;
+      pf_[i] = static_cast<std::uint8_t>(p);
+      row_[i] = r;
+      s_[i] = static_cast<float>(compaction_ ? s_of_u(u) : u);
+      ++i;
     }
   }
-  row_start_.push_back(pf_.size());
+  row_start_[static_cast<std::size_t>(max_rows_)] = i;
+  TUBULE_CHECK_EQ(i, total);
   gtp_start_s_ = static_cast<float>(compaction_ ? u_gtp_ : length_nm);
 
   // Rotation tables (half angles), accumulated in double.
@@ -72,9 +78,14 @@ MicrotubuleLattice::MicrotubuleLattice(const LatticeGeometry& geometry, double l
   }
   std::size_t kmax = 2 * static_cast<std::size_t>(max_rows_) + 2;
   k_turn_.resize(kmax);
+  // By recurrence (a complex multiplication per monomer, in double: drift ~1e-16 per step).
+  const double step_c = std::cos(0.5 * g_.monomer_azimuth_rad), step_s = std::sin(0.5 * g_.monomer_azimuth_rad);
+  double hc = 1.0, hs = 0.0;
   for (std::size_t k = 0; k < kmax; ++k) {
-    double h = 0.5 * static_cast<double>(k) * g_.monomer_azimuth_rad;
-    k_turn_[k] = {static_cast<float>(std::cos(h)), static_cast<float>(std::sin(h))};
+    k_turn_[k] = {static_cast<float>(hc), static_cast<float>(hs)};
+    double c = hc * step_c - hs * step_s;
+    hs = hs * step_c + hc * step_s;
+    hc = c;
   }
   // The protofilament direction at azimuth 0 is cos(tilt) z + sin(tilt) y: a rotation of -tilt about x.
   tilt_ = axis_angle({1.0f, 0.0f, 0.0f}, static_cast<float>(-g_.pf_tilt_rad));
@@ -117,7 +128,8 @@ Transform MicrotubuleLattice::rest_from_turn(HalfTurn h, float z_nm) const {
   auto r = static_cast<float>(g_.radius_nm);
   Transform x;
   x.position = {r * (h.c * h.c - h.s * h.s), r * (2.0f * h.c * h.s), z_nm};
-  x.rotation = Quat(h.c, 0.0f, 0.0f, h.s) * tilt_;
+  // (cos, 0, 0, sin) * (tw, tx, 0, 0): a z turn after the tilt about x.
+  x.rotation = Quat(h.c * tilt_.w, h.c * tilt_.x, h.s * tilt_.x, h.s * tilt_.w);
   return x;
 }
 
@@ -130,8 +142,14 @@ Transform MicrotubuleLattice::monomer_rest(std::size_t slot, Subunit which) cons
 DimerRest MicrotubuleLattice::rest(std::size_t slot) const {
   int p = pf_[slot];
   int k = alpha_k(p, row_[slot]);
-  double s = s_[slot];
   DimerRest d;
+  if (!compaction_) {
+    auto half = static_cast<float>(0.5 * g_.monomer_axial_nm);
+    d.alpha = rest_from_turn(monomer_turn(p, k), -half);
+    d.beta = rest_from_turn(monomer_turn(p, k + 1), half);
+    return d;
+  }
+  double s = s_[slot];
   d.alpha = rest_from_turn(monomer_turn(p, k), static_cast<float>(s_of_u(monomer_u(p, k)) - s));
   d.beta = rest_from_turn(monomer_turn(p, k + 1), static_cast<float>(s_of_u(monomer_u(p, k + 1)) - s));
   return d;
