@@ -5,8 +5,11 @@
 #include "lattice/lattice_spec.h"
 
 #include "core/error.h"
+#include "test_paths.h"
 
 #include <gtest/gtest.h>
+
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
@@ -406,6 +409,38 @@ TEST(Lattice, CompactionExpandsThePlusEnd) {
   EXPECT_GT(gdp, 90);
   for (std::size_t k = 0; k < f.size(); ++k) EXPECT_LE(f.pz[k], 1000.0f - 2.0f);
   EXPECT_NEAR(lat.gtp_region_start_nm(), 800.0, 1e-9);
+}
+
+// ---- tubule lattice ----------------------------------------------------------------------------
+
+std::string run_tubule(const std::string& args, int& status) {
+  std::string cmd = test::tubule_binary() + " " + args + " 2>&1";
+  std::string out;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  int st = pclose(p);
+  status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return out;
+}
+
+TEST(LatticeCli, PrintsTheDerivedLattice) {
+  int status = -1;
+  std::string out = run_tubule("lattice --pf 14 --start 3", status);
+  EXPECT_EQ(status, 0) << out;
+  for (const char* want : {"lattice 14_3", "radius_nm              11.7385", "rise_nm                0.8699",
+                           "twist_deg              25.767", "skew_deg               +0.7166", "5.90 um, left-handed",
+                           "B-lattice with one A-type seam"})
+    EXPECT_NE(out.find(want), std::string::npos) << want << "\n" << out;
+  out = run_tubule("lattice --pf 16 --start 4", status);
+  EXPECT_NE(out.find("B-lattice, no seam"), std::string::npos) << out;
+  out = run_tubule("lattice --pf 0 --start 3", status);
+  EXPECT_EQ(status, 1);
+  EXPECT_NE(out.find("error: 'lattice.protofilaments' = 0"), std::string::npos) << out;
+  out = run_tubule("lattice --pf 14 --start 3 --no-seam", status);
+  EXPECT_EQ(status, 1);
+  EXPECT_NE(out.find("'lattice.seam'"), std::string::npos) << out;
 }
 
 }  // namespace
