@@ -1,3 +1,9 @@
 add_executable(tubule_bench framework_bench.cpp lattice_bench.cpp)
 target_link_libraries(tubule_bench PRIVATE tubule::model tubule::lattice benchmark::benchmark)
 tubule_set_options(tubule_bench)
+
+# The cap generator benchmark (docs/performance.md, "Dynamics and cap").
+add_executable(tubule_cap_bench cap_bench.cpp)
+target_link_libraries(tubule_cap_bench PRIVATE tubule::model benchmark::benchmark benchmark::benchmark_main)
+target_compile_definitions(tubule_cap_bench PRIVATE TUBULE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+tubule_set_options(tubule_cap_bench)

@@ -37,12 +37,12 @@ tubule_layer(lattice
 
 # The cap generator (paper 5.3): free tubulin, growing sheets, shrinking ram's horns, hydrolysis.
 tubule_layer(cap
-  SOURCES cap/cap.cpp
+  SOURCES cap/cap.cpp cap/microtubules.cpp
   DEPS tubule::lattice tubule::dynamics)
 
 tubule_layer(scene
   SOURCES scene/scene.cpp scene/scene_io.cpp scene/scene_write.cpp scene/schema_doc.cpp scene/validate.cpp
-  DEPS tubule::assembly tubule::fiber
+  DEPS tubule::assembly tubule::fiber tubule::cap
   PRIVATE_DEPS tomlplusplus::tomlplusplus)
 
 tubule_layer(model

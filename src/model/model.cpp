@@ -1,10 +1,19 @@
 #include "model/model.h"
 
+#include "cap/microtubules.h"
+
+#include <filesystem>
+
 namespace tubule {
 
 Model build_model(const Scene& scene) {
   Model model;
   model.scene = scene;
+  if (scene.microtubules) {
+    std::filesystem::path dir = scene.source.empty() ? std::filesystem::path(".") : std::filesystem::path(scene.source).parent_path();
+    model.microtubules = build_microtubules(*scene.microtubules, scene.scene.duration_s,
+                                            static_cast<std::uint64_t>(scene.scene.seed), dir);
+  }
   if (scene.assembly) model.assembly = build_assembly(*scene.assembly, static_cast<std::uint64_t>(scene.scene.seed));
   return model;
 }
@@ -21,7 +30,11 @@ void evaluate_positions(const Model& model, double t, Frame& out) {
 
 void evaluate(const Model& model, double t, Frame& out, const EvaluateOptions& options) {
   evaluate_positions(model, t, out);
-  if (!options.velocities) return;
+  // Microtubules come last: their instance count changes with time, so they give their own velocities.
+  if (!options.velocities) {
+    if (model.microtubules) evaluate_cap(*model.microtubules, t, out);
+    return;
+  }
   double h = 0.5 / model.scene.scene.fps;
   Frame before, after;
   evaluate_positions(model, t - h, before);
@@ -36,6 +49,7 @@ void evaluate(const Model& model, double t, Frame& out, const EvaluateOptions& o
     out.vy[k] = (after.py[k] - before.py[k]) * inv;
     out.vz[k] = (after.pz[k] - before.pz[k]) * inv;
   }
+  if (model.microtubules) evaluate_cap(*model.microtubules, t, out, h);
 }
 
 Frame evaluate(const Model& model, double t, const EvaluateOptions& options) {

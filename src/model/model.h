@@ -5,6 +5,7 @@
 
 #include "anim/frame.h"
 #include "assembly/assembly.h"
+#include "cap/cap.h"
 #include "scene/scene.h"
 
 #include <optional>
@@ -14,6 +15,7 @@ namespace tubule {
 struct Model {
   Scene scene;
   std::optional<AssemblyModel> assembly;
+  std::optional<CapModel> microtubules;  // the cap generator's microtubules (appended after the rest)
 };
 
 // The scene must have passed validation (read_scene_* does that).

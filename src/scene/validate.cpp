@@ -1,16 +1,85 @@
 // Checks that span several keys of a scene (single keys are checked against their ranges by the reader).
 #include "scene/locations.h"
+#include "core/strings.h"
+#include "dynamics/trace_csv.h"
+#include "lattice/lattice_spec.h"
 #include "scene/render_params.h"
 
 #include <cmath>
 
 namespace tubule {
 
+// [microtubules]: the lattice, the length source (a measured trace is read here, so its errors carry
+// its own file and line) and the keys that must not be combined.
+static void validate_microtubules(const Scene& scene, const SceneLocations& where, std::vector<Diagnostic>& errors,
+                                  std::vector<Diagnostic>& warnings) {
+  auto err = [&](const std::string& path, std::string msg) { errors.push_back({where.at(path), std::move(msg)}); };
+  auto warn = [&](const std::string& path, std::string msg) { warnings.push_back({where.at(path), std::move(msg)}); };
+  const MicrotubulesParams& m = *scene.microtubules;
+  for (const LatticeProblem& p : lattice_spec_problems(m.lattice)) {
+    std::string msg = p.message;
+    for (auto at = msg.find("'lattice."); at != std::string::npos; at = msg.find("'lattice.", at + 20))
+      msg.replace(at, 9, "'microtubules.lattice.");
+    err("microtubules.lattice." + p.key, msg);
+  }
+  const DynamicsParams& d = m.dynamics;
+  const std::string dyn = "microtubules.dynamics.";
+  if (!d.preset.empty()) {
+    if (!find_instability_preset(d.preset)) {
+      std::vector<std::string> names;
+      for (const auto& p : instability_presets()) names.emplace_back(p.name);
+      std::string hint = closest_match(d.preset, names);
+      err(dyn + "preset", fmt::format("'{}preset' = \"{}\" is not known: one of \"{}\"{}", dyn, d.preset,
+                                      fmt::join(names, "\", \""), hint.empty() ? "" : fmt::format(" (did you mean \"{}\"?)", hint)));
+    }
+    for (const char* key : {"growth_um_per_min", "shrink_um_per_min", "catastrophe_per_s", "rescue_per_s", "pause_per_s",
+                            "pause_mean_s"}) {
+      if (where.keys.count(dyn + key))
+        err(dyn + key, fmt::format("'{}{}' and '{}preset' are both set: the preset gives the rates; leave out one", dyn,
+                                   key, dyn));
+    }
+  }
+  std::vector<std::string> problems;
+  validate_instability(d.instability(m.fiber_length_um), problems, dyn);
+  for (std::string& p : problems) err(dyn + p.substr(dyn.size(), p.find(' ') - dyn.size()), p);
+  if (d.source == LengthSource::Measured) {
+    if (d.trace_csv.empty()) {
+      err(dyn + "source", fmt::format("'{}source' = \"measured\" needs '{}trace_csv'", dyn, dyn));
+      return;
+    }
+    std::filesystem::path path = d.trace_csv;
+    if (path.is_relative())
+      path = (where.file.empty() ? std::filesystem::path(".") : std::filesystem::path(where.file).parent_path()) / path;
+    try {
+      LengthTrack track = LengthTrack::from_trace(read_length_trace_csv(path));
+      if (!track.covers(0.0, scene.scene.duration_s))
+        warn(dyn + "trace_csv", fmt::format("the trace covers {} to {} s and the animation 0 to {} s: outside the trace "
+                                            "the length is held at its first / last value",
+                                            track.begin_s(), track.end_s(), scene.scene.duration_s));
+      if (track.max_length_um() > m.fiber_length_um)
+        warn(dyn + "trace_csv", fmt::format("the trace reaches {} um, longer than microtubules.fiber_length_um = {}: "
+                                            "lengths are cut at the fiber's end",
+                                            track.max_length_um(), m.fiber_length_um));
+    } catch (const InputError& e) {
+      SourcePos key = where.at(dyn + "trace_csv");
+      for (const Diagnostic& x : e.diagnostics())
+        errors.push_back({x.where.line > 0 ? x.where : key, x.message + fmt::format(" (the trace of '{}trace_csv')", dyn)});
+    }
+  }
+  if (d.source == LengthSource::Keyframes && d.length_um.max_value() > m.fiber_length_um)
+    warn(dyn + "length_um", fmt::format("'{}length_um' reaches {} um, longer than microtubules.fiber_length_um = {}", dyn,
+                                        d.length_um.max_value(), m.fiber_length_um));
+}
+
 void validate_scene(const Scene& scene, const SceneLocations& where, std::vector<Diagnostic>& errors,
                     std::vector<Diagnostic>& warnings) {
   auto err = [&](const std::string& path, std::string msg) { errors.push_back({where.at(path), std::move(msg)}); };
   auto warn = [&](const std::string& path, std::string msg) { warnings.push_back({where.at(path), std::move(msg)}); };
 
+  if (scene.microtubules) {
+    validate_microtubules(scene, where, errors, warnings);
+    if (!scene.assembly) return;
+  }
   if (!scene.molecule.structure.empty() && resolve_data_path(scene.molecule.structure, where.file).empty()) {
     err("molecule.structure", fmt::format("'molecule.structure' = \"{}\": file not found (looked for it as given, beside "
                                           "the scene and in $TUBULE_DATA_DIR)",

@@ -1,0 +1,81 @@
+// The cap generator's frame evaluation (docs/performance.md, "Dynamics and cap"): the aster-dynamic
+// scene (100 microtubules on 10 um fibers, stochastic histories) evaluated at successive frames, with 1
+// and 2 worker threads; and the worst case of 100 microtubules all 10 um long. Monomer transforms per
+// second are reported as items.
+#include "cap/microtubules.h"
+#include "core/parallel.h"
+#include "model/model.h"
+#include "scene/scene_io.h"
+
+#include <benchmark/benchmark.h>
+
+namespace tubule {
+namespace {
+
+const Model& aster_model() {
+  static Model m = build_model(read_scene_file(TUBULE_SOURCE_DIR "/scenes/aster-dynamic.toml").scene);
+  return m;
+}
+
+// 100 microtubules held at the full 10 um (keyframes), so every frame has 100 x 10 um of lattice.
+const CapModel& full_model() {
+  static CapModel m = [] {
+    MicrotubulesParams p;
+    p.count = 100;
+    p.layout = MicrotubuleLayout::Aster;
+    p.fiber_length_um = 10.2;
+    p.dynamics.source = LengthSource::Keyframes;
+    p.dynamics.length_um = Param(Track({{0.0, 9.9}, {20.0, 10.1}}, Interp::Linear));
+    return build_microtubules(p, 20.0, 7, ".");
+  }();
+  return m;
+}
+
+void BM_AsterDynamicFrame(benchmark::State& state) {
+  ThreadLimit limit(static_cast<int>(state.range(0)));
+  const Model& m = aster_model();
+  Frame f;
+  int frame = 0;
+  std::size_t items = 0;
+  for (auto _ : state) {
+    evaluate(m, (frame++ % 600) / 30.0, f);
+    items += f.size();
+    benchmark::DoNotOptimize(f.px.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(items));
+  state.counters["monomers"] = static_cast<double>(f.size());
+}
+BENCHMARK(BM_AsterDynamicFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_FullLengthFrame(benchmark::State& state) {
+  ThreadLimit limit(static_cast<int>(state.range(0)));
+  const CapModel& m = full_model();
+  Frame f;
+  int frame = 0;
+  std::size_t items = 0;
+  for (auto _ : state) {
+    f.resize(0);
+    evaluate_cap(m, (frame++ % 600) / 30.0, f);
+    items += f.size();
+    benchmark::DoNotOptimize(f.px.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(items));
+  state.counters["monomers"] = static_cast<double>(f.size());
+}
+BENCHMARK(BM_FullLengthFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_FullLengthFrameWithVelocities(benchmark::State& state) {
+  const CapModel& m = full_model();
+  Frame f;
+  int frame = 0;
+  for (auto _ : state) {
+    f.resize(0);
+    evaluate_cap(m, (frame++ % 600) / 30.0, f, 1.0 / 60.0);
+    benchmark::DoNotOptimize(f.vx.data());
+  }
+  state.counters["monomers"] = static_cast<double>(f.size());
+}
+BENCHMARK(BM_FullLengthFrameWithVelocities)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace tubule
