@@ -10,6 +10,13 @@ std::vector<std::filesystem::path> scene_data_files(const Scene& scene) {
     if (!p.empty()) out.push_back(p);
   };
   add(scene.molecule.structure);
+  if (scene.microtubules && scene.microtubules->dynamics.source == LengthSource::Measured &&
+      !scene.microtubules->dynamics.trace_csv.empty()) {
+    // Traces are relative to the scene file (cap/microtubules.h), not looked up in the data folder.
+    std::filesystem::path p = scene.microtubules->dynamics.trace_csv;
+    if (p.is_relative() && !scene.source.empty()) p = std::filesystem::path(scene.source).parent_path() / p;
+    out.push_back(p);  // watched even while missing: it may appear
+  }
   return out;
 }
 

@@ -11,8 +11,8 @@
 
 namespace tubule::viewer {
 
-// The files a scene reads besides itself, resolved as the loaders resolve them; missing ones are left
-// out (the loader reports them).
+// The files a scene reads besides itself (a molecule structure, a measured length trace), resolved as
+// the loaders resolve them. A missing structure is left out (the loader reports it).
 std::vector<std::filesystem::path> scene_data_files(const Scene& scene);
 
 class FileWatch {

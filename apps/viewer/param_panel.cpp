@@ -15,7 +15,7 @@
 namespace tubule::viewer {
 
 void record_item(WidgetMap* map, const std::string& key) {
-  if (!map) return;
+  if (!map || !ImGui::IsItemVisible()) return;  // scrolled out or clipped: not clickable
   ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
   (*map)[key] = {a.x, a.y, b.x, b.y};
 }
@@ -222,6 +222,20 @@ class PanelVisitor {
     ImGui::TreePop();
   }
 
+  // One table whose `kind` picks the alternative: its fields are editable, the kind is not (edit the file).
+  template <class... Ts>
+  void variant_table(const FieldInfo& info, std::variant<Ts...>& value) {
+    std::string name(info.key);
+    std::visit([&](auto& alt) { name += fmt::format(" ({})", std::decay_t<decltype(alt)>::kind); }, value);
+    ImGui::SetNextItemOpen(true, ImGuiCond_Once);
+    bool open = ImGui::TreeNode(fmt::format("{}##{}", name, info.key).c_str());
+    record_item(map_, path(info.key));
+    if (ImGui::IsItemHovered() && !info.doc.empty()) ImGui::SetTooltip("%s", std::string(info.doc).c_str());
+    if (!open) return;
+    nested(info.key, [&] { std::visit([&](auto& alt) { describe(*this, alt); }, value); });
+    ImGui::TreePop();
+  }
+
  private:
   template <class F>
   void nested(std::string_view key, F&& body) {
@@ -312,6 +326,10 @@ class KeyLister {
         if constexpr (is_variant<T>::value) std::visit([&](auto& alt) { describe(*this, alt); }, items[k]);
         else describe(*this, items[k]);
       });
+  }
+  template <class... Ts>
+  void variant_table(const FieldInfo& info, std::variant<Ts...>& value) {
+    nested(info.key, [&] { std::visit([&](auto& alt) { describe(*this, alt); }, value); });
   }
 
  private:

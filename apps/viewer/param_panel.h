@@ -34,7 +34,7 @@ bool scene_panels(Scene& scene, double t, WidgetMap* map, bool tabs = true);
 // The dotted key of every field of the scene's schema, in schema order (the keys the panels record).
 std::vector<std::string> schema_field_keys(Scene& scene);
 
-// Records the last ImGui item's rectangle under `key`.
+// Records the last ImGui item's rectangle under `key`, if it is visible.
 void record_item(WidgetMap* map, const std::string& key);
 
 }  // namespace tubule::viewer

@@ -31,6 +31,34 @@ bool same_camera(const std::optional<Camera>& a, const std::optional<Camera>& b)
          a->fov_y_rad == b->fov_y_rad && a->focus_nm == b->focus_nm && a->aperture_nm == b->aperture_nm;
 }
 
+// The length plots of the timeline: 400 samples per microtubule, at most 64 microtubules.
+std::shared_ptr<const LengthPlots> length_plots(const Model& model) {
+  if (!model.microtubules || model.microtubules->microtubules.empty()) return nullptr;
+  auto plots = std::make_shared<LengthPlots>();
+  plots->duration_s = model.scene.scene.duration_s;
+  constexpr int kSamples = 400;
+  for (const CapMicrotubule& m : model.microtubules->microtubules) {
+    if (plots->microtubules.size() >= 64) break;
+    LengthPlot p;
+    p.mt = m.id;
+    for (int k = 0; k < kSamples; ++k) {
+      LengthSample ls = m.length.sample(plots->duration_s * k / (kSamples - 1));
+      p.length_um.push_back(static_cast<float>(ls.length_um));
+      p.phase.push_back(ls.phase);
+      plots->max_length_um = std::max(plots->max_length_um, static_cast<float>(ls.length_um));
+    }
+    plots->microtubules.push_back(std::move(p));
+  }
+  return plots;
+}
+
+const CapMicrotubule* find_microtubule(const Model& model, int id) {
+  if (!model.microtubules) return nullptr;
+  for (const CapMicrotubule& m : model.microtubules->microtubules)
+    if (m.id == id) return &m;
+  return nullptr;
+}
+
 }  // namespace
 
 bool ViewRequest::operator==(const ViewRequest& o) const {
@@ -159,6 +187,7 @@ void RenderWorker::run() {
           st.model_scene = scene;
           s.model_build_s = seconds_since(t0);
           ++s.model_builds;
+          s.lengths = length_plots(st.model);
           s.has_bounds = false;
         }
         st.data_generation = req->data_generation;
@@ -218,6 +247,12 @@ void RenderWorker::run() {
           p.nucleotide = st.frame.nucleotide[i];
           p.subunit = st.frame.subunit[i];
           p.mt = st.frame.mt[i], p.pf = st.frame.pf[i], p.row = st.frame.row[i];
+          if (const CapMicrotubule* m = p.mt >= 0 ? find_microtubule(st.model, p.mt) : nullptr) {
+            LengthSample ls = m->length.sample(p.t);
+            p.has_length = true;
+            p.length_um = ls.length_um;
+            p.growth = ls.phase;
+          }
         }
         std::lock_guard lk(mutex_);
         pick_result_ = p;

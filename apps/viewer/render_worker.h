@@ -13,6 +13,7 @@
 #pragma once
 
 #include "anim/frame.h"
+#include "dynamics/length_track.h"
 #include "render/camera.h"
 #include "render/image.h"
 #include "scene/scene.h"
@@ -20,6 +21,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -47,6 +49,22 @@ struct PickInfo {
   Subunit subunit = Subunit::None;
   int mt = -1, pf = -1, row = -1;
   double t = 0.0;  // time of the frame it was picked in
+  // Its microtubule's length and phase at t (when it belongs to a dynamic microtubule).
+  bool has_length = false;
+  double length_um = 0.0;
+  GrowthPhase growth = GrowthPhase::Paused;
+};
+
+// L(t) of one microtubule sampled evenly over [0, duration_s], with the phase of each sample.
+struct LengthPlot {
+  int mt = 0;
+  std::vector<float> length_um;
+  std::vector<GrowthPhase> phase;
+};
+struct LengthPlots {
+  double duration_s = 0.0;
+  float max_length_um = 0.0f;
+  std::vector<LengthPlot> microtubules;
 };
 
 struct WorkerStatus {
@@ -62,6 +80,7 @@ struct WorkerStatus {
   Camera framing_camera;     // the scene framed without its camera path (for "reset")
   double model_build_s = 0.0, library_build_s = 0.0, frame_s = 0.0, step_s = 0.0;
   std::uint64_t model_builds = 0, library_builds = 0;
+  std::shared_ptr<const LengthPlots> lengths;  // of the current model (null: no dynamic microtubules)
   std::uint64_t applied_request = 0;  // serial of the request the latest image belongs to
   std::uint64_t newest_request = 0;   // serial of the newest request submitted
   // The image shown is the newest request's, with all its samples.

@@ -297,7 +297,7 @@ int run_viewer(const ViewerOptions& options) {
   while (!glfwWindowShouldClose(app.window)) {
     double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
     bool busy = app.playing || options.measure_s > 0 || !options.screenshot.empty() || ImGui::IsAnyMouseDown() ||
-                !app.status.up_to_date();
+                (!app.status.up_to_date() && app.status.error.empty());
     // Pace at about 60 UI frames per second; when idle, sleep until an event (the worker posts one
     // with each new image) or a file poll is due.
     double since = std::chrono::duration<double>(Clock::now() - last).count();
@@ -367,7 +367,6 @@ int run_viewer(const ViewerOptions& options) {
     ImGui::SetNextWindowSize(ImVec2(panel_w, static_cast<float>(win_h) - timeline_h));
     ImGui::Begin("tubule", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                                         ImGuiWindowFlags_NoTitleBar);
-    record_item(&app.map, "panel:left");
     if (ImGui::BeginTabBar("panels")) {
       bool params = ImGui::BeginTabItem("Parameters");
       record_item(&app.map, "panel:Parameters");

@@ -52,6 +52,7 @@ struct App {
   // Files and jobs.
   FileWatch watch;
   std::string save_path, movie_path, screenshot_dir = ".";
+  std::string trace_path;  // the Data section's length trace CSV
   std::string message;  // last file operation, shown in the Files panel
   int screenshot_counter = 0;
   bool screenshot_requested = false;

@@ -1,6 +1,8 @@
 // The viewer's own panels (the scene's parameters are param_panel.cpp): the timeline, the View tab
 // (camera, bookmarks, camera path, selection and highlighting), the Files tab (save, reload state,
 // screenshot, movie) and the overlay on the image (errors, refinement progress).
+#include "dynamics/instability.h"
+#include "dynamics/trace_csv.h"
 #include "render/selection.h"
 #include "viewer/viewer_app.h"
 
@@ -19,6 +21,62 @@ void section(const char* title) {
   ImGui::TextColored(ImVec4(0.55f, 0.75f, 1.0f, 1.0f), "%s", title);
   ImGui::Separator();
 }
+}  // namespace
+
+namespace {
+
+ImU32 phase_colour(GrowthPhase p, int alpha) {
+  switch (p) {
+    case GrowthPhase::Growing: return IM_COL32(90, 210, 120, alpha);
+    case GrowthPhase::Shrinking: return IM_COL32(235, 95, 80, alpha);
+    case GrowthPhase::Paused: break;
+  }
+  return IM_COL32(160, 160, 160, alpha);
+}
+
+void draw_length_plot(App& app, const LengthPlots& plots) {
+  ImVec2 size(ImGui::GetContentRegionAvail().x, std::max(36.0f, ImGui::GetContentRegionAvail().y));
+  ImVec2 a = ImGui::GetCursorScreenPos();
+  ImGui::InvisibleButton("length_plot", size);
+  record_item(&app.map, "timeline:plot");
+  ImVec2 b(a.x + size.x, a.y + size.y);
+  double duration = std::max(plots.duration_s, 1e-9);
+  if (ImGui::IsItemActive()) {  // click or drag on the plot: scrub
+    app.t = std::clamp((ImGui::GetIO().MousePos.x - a.x) / size.x, 0.0f, 1.0f) * duration;
+  }
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  dl->AddRectFilled(a, b, IM_COL32(20, 22, 28, 255));
+  float top = std::max(plots.max_length_um, 1e-3f) * 1.05f;
+  int selected_mt = app.selected && app.selected->mt >= 0 ? app.selected->mt : -1;
+  for (const LengthPlot& p : plots.microtubules) {
+    std::size_t n = p.length_um.size();
+    bool emphasis = plots.microtubules.size() == 1 || p.mt == selected_mt;
+    float thickness = emphasis ? 2.0f : 1.0f;
+    int alpha = emphasis ? 255 : 120;
+    for (std::size_t k = 1; k < n; ++k) {
+      auto pt = [&](std::size_t i) {
+        return ImVec2(a.x + size.x * static_cast<float>(i) / static_cast<float>(n - 1),
+                      b.y - 2 - (size.y - 4) * p.length_um[i] / top);
+      };
+      dl->AddLine(pt(k - 1), pt(k), phase_colour(p.phase[k - 1], alpha), thickness);
+    }
+  }
+  float x = a.x + size.x * static_cast<float>(app.t / duration);
+  dl->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), IM_COL32(255, 255, 255, 220), 1.5f);
+  // The value at t of the selected (or the first) microtubule.
+  const LengthPlot* shown = &plots.microtubules.front();
+  for (const LengthPlot& p : plots.microtubules)
+    if (p.mt == selected_mt) shown = &p;
+  std::size_t n = shown->length_um.size();
+  auto k = static_cast<std::size_t>(std::clamp(app.t / duration, 0.0, 1.0) * static_cast<double>(n - 1) + 0.5);
+  std::string label = fmt::format("L: 0 to {:.2f} um   mt {}: {:.2f} um, {}   ({} microtubule{})", top, shown->mt,
+                                  shown->length_um[k], growth_phase_name(shown->phase[k]), plots.microtubules.size(),
+                                  plots.microtubules.size() == 1 ? "" : "s");
+  dl->AddText(ImVec2(a.x + 4, a.y + 2), IM_COL32(220, 220, 220, 255), label.c_str());
+  dl->AddText(ImVec2(b.x - 170, a.y + 2), phase_colour(GrowthPhase::Growing, 255), "growing");
+  dl->AddText(ImVec2(b.x - 110, a.y + 2), phase_colour(GrowthPhase::Shrinking, 255), "shrinking");
+}
+
 }  // namespace
 
 void draw_timeline(App& app) {
@@ -65,10 +123,12 @@ void draw_timeline(App& app) {
   ImGui::SliderScalar("##time", ImGuiDataType_Double, &app.t, &lo, &hi, "%.3f s", ImGuiSliderFlags_NoRoundToFormat);
   record_item(&app.map, "timeline:scrub");
 
-  // Length of each microtubule over time, with the current time marked and the phase coloured.
-  // Microtubule scenes are not in the Scene yet (only the Fig. 2 assembly is): see the report in
-  // docs/viewer.md. Until then the strip says so.
-  ImGui::TextDisabled("length plot: this scene has no microtubules (the Fig. 2 assembly has no length)");
+  // Length of each microtubule over time, the current time marked, the phase as the colour.
+  if (!app.status.lengths) {
+    ImGui::TextDisabled("length plot: this scene has no dynamic microtubules ([microtubules])");
+  } else {
+    draw_length_plot(app, *app.status.lengths);
+  }
   ImGui::End();
 }
 
@@ -87,6 +147,8 @@ void selection_section(App& app) {
   }
   ImGui::Text("instance %lld at t = %.3f s, template %u", static_cast<long long>(p.instance), p.t, p.template_id);
   if (p.mt >= 0) ImGui::Text("microtubule %d, protofilament %d, row %d", p.mt, p.pf, p.row);
+  if (p.has_length)
+    ImGui::Text("its length %.3f um, %s", p.length_um, std::string(growth_phase_name(p.growth)).c_str());
   ImGui::Text("subunit %s, nucleotide %s, phase %s", std::string(subunit_name(p.subunit)).c_str(),
               std::string(nucleotide_name(p.nucleotide)).c_str(), std::string(phase_name(p.phase)).c_str());
   ImGui::Text("position (%.1f, %.1f, %.1f) nm, %.0f nm away", p.position.x, p.position.y, p.position.z, p.distance_nm);
@@ -170,6 +232,68 @@ void draw_view_panel(App& app) {
   selection_section(app);
 }
 
+namespace {
+
+// The measured-data driver: load a length trace CSV, switch L(t) between the trace, the stochastic
+// model (with its literature presets) and keyframes. [microtubules.dynamics] is shared by every
+// microtubule of the scene, so a trace drives them all.
+void draw_data_section(App& app) {
+  section("Data: length over time");
+  if (!app.edited.microtubules) {
+    ImGui::TextDisabled("this scene has no [microtubules]");
+    return;
+  }
+  DynamicsParams& d = app.edited.microtubules->dynamics;
+  int source = static_cast<int>(d.source);
+  ImGui::RadioButton("stochastic", &source, static_cast<int>(LengthSource::Stochastic));
+  ImGui::SameLine();
+  ImGui::RadioButton("measured trace", &source, static_cast<int>(LengthSource::Measured));
+  ImGui::SameLine();
+  ImGui::RadioButton("keyframes", &source, static_cast<int>(LengthSource::Keyframes));
+  d.source = static_cast<LengthSource>(source);
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::BeginCombo("##preset", d.preset.empty() ? "rates from the parameters" : d.preset.c_str())) {
+    if (ImGui::Selectable("rates from the parameters", d.preset.empty())) d.preset.clear();
+    for (const InstabilityPreset& p : instability_presets()) {
+      if (ImGui::Selectable(std::string(p.name).c_str(), d.preset == p.name)) {
+        d.preset = std::string(p.name);
+        d.source = LengthSource::Stochastic;
+      }
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", std::string(p.citation).c_str());
+    }
+    ImGui::EndCombo();
+  }
+  ImGui::SetNextItemWidth(-90);
+  if (app.trace_path.empty()) app.trace_path = d.trace_csv;
+  ImGui::InputText("##trace", &app.trace_path);
+  ImGui::SameLine();
+  if (ImGui::Button("load trace")) {
+    std::filesystem::path p = app.trace_path;
+    std::filesystem::path dir = app.edited.source.empty() ? std::filesystem::current_path()
+                                                          : std::filesystem::path(app.edited.source).parent_path();
+    std::filesystem::path full = p.is_relative() ? dir / p : p;
+    try {
+      LengthTrace trace = read_length_trace_csv(full);
+      std::error_code ec;
+      std::filesystem::path rel = std::filesystem::relative(std::filesystem::absolute(full), std::filesystem::absolute(dir), ec);
+      d.trace_csv = ec || rel.empty() ? full.string() : rel.string();
+      d.source = LengthSource::Measured;
+      double lmax = 0;
+      for (const auto& q : trace.points) lmax = std::max(lmax, q.length_um);
+      app.message = fmt::format("trace {}: {} points, {} to {} s, up to {:.2f} um", d.trace_csv, trace.points.size(),
+                                trace.points.empty() ? 0.0 : trace.points.front().t_s,
+                                trace.points.empty() ? 0.0 : trace.points.back().t_s, lmax);
+    } catch (const InputError& e) {
+      app.message.clear();
+      for (const auto& dg : e.diagnostics()) app.message += (app.message.empty() ? "" : "\n") + dg.to_string();
+    }
+  }
+  if (d.source == LengthSource::Keyframes)
+    ImGui::TextDisabled("keyframes: key microtubules.dynamics.length_um with its K button at each time");
+}
+
+}  // namespace
+
 void draw_files_panel(App& app) {
   section("Scene file");
   ImGui::SetNextItemWidth(-70);
@@ -189,6 +313,8 @@ void draw_files_panel(App& app) {
     ImGui::PopStyleColor();
   }
   if (!app.message.empty()) ImGui::TextWrapped("%s", app.message.c_str());
+
+  draw_data_section(app);
 
   section("Screenshot");
   ImGui::SetNextItemWidth(-110);

@@ -85,7 +85,14 @@ wid=$(timeout 10 xdotool search --sync --name "tubule view" | head -1)
 wait_for 10 "the render tab in the widget map" has_widget tab:render
 read -r x y <<<"$(centre tab:render)"
 xdotool mousemove --window "$wid" "$x" "$y" click 1
-wait_for 10 "the render.exposure field" has_widget render.exposure
+wait_for 10 "the render tab's first field" has_widget render.width
+# Scroll the panel with the wheel until render.exposure is on screen (the map lists visible widgets).
+for _ in $(seq 30); do
+  has_widget render.exposure && break
+  xdotool mousemove --window "$wid" 180 300 click 5
+  sleep 0.15
+done
+wait_for 5 "the render.exposure field on screen" has_widget render.exposure
 sleep 0.3
 wait_for 30 "a converged image" status_is converged true
 import -window "$wid" a.png

@@ -238,11 +238,12 @@ TEST(RenderWorker, PicksTheMoleculeUnderAPixelAndReportsErrorsWithoutDying) {
   ASSERT_TRUE(wait_until([&] { return (hit = worker.take_pick()).has_value(); }));
   EXPECT_EQ(hit->instance, -1);
 
-  // A structure that does not exist: an error in the status, the worker keeps running.
-  req.scene.molecule.structure = "/nonexistent/structure.pdb";
+  // A highlight the selection parser does not know: an error in the status, the worker keeps running.
+  req.scene.render.highlight = "no such words";
   worker.submit(req);
   ASSERT_TRUE(wait_until([&] { return !worker.status().error.empty(); }));
-  req.scene.molecule.structure.clear();
+  EXPECT_NE(worker.status().error.find("render.highlight"), std::string::npos) << worker.status().error;
+  req.scene.render.highlight.clear();
   worker.submit(req);
   ASSERT_TRUE(wait_until([&] { return worker.status().up_to_date() && worker.status().error.empty(); }));
 }
