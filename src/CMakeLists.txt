@@ -40,9 +40,14 @@ tubule_layer(cap
   SOURCES cap/cap.cpp cap/microtubules.cpp
   DEPS tubule::lattice tubule::dynamics)
 
+# Procedural B-DNA and its unwinding (paper Fig. 14), along a fiber path.
+tubule_layer(dna
+  SOURCES dna/bdna.cpp dna/dna.cpp
+  DEPS tubule::fiber)
+
 tubule_layer(scene
   SOURCES scene/scene.cpp scene/scene_io.cpp scene/scene_write.cpp scene/schema_doc.cpp scene/validate.cpp
-  DEPS tubule::assembly tubule::fiber tubule::cap
+  DEPS tubule::assembly tubule::fiber tubule::cap tubule::dna
   PRIVATE_DEPS tomlplusplus::tomlplusplus)
 
 tubule_layer(model
@@ -59,8 +64,8 @@ target_include_directories(gemmi_headers SYSTEM INTERFACE ${GEMMI_INCLUDE_DIR})
 target_link_libraries(gemmi_headers INTERFACE taocpp::pegtl ZLIB::ZLIB PkgConfig::STB)
 
 tubule_layer(molecule
-  SOURCES molecule/template.cpp molecule/tubulin.cpp molecule/structure_gemmi.cpp
-  DEPS tubule::anim
+  SOURCES molecule/template.cpp molecule/tubulin.cpp molecule/structure_gemmi.cpp molecule/dna_template.cpp
+  DEPS tubule::anim tubule::dna
   PRIVATE_DEPS gemmi_headers)
 set_source_files_properties(molecule/structure_gemmi.cpp PROPERTIES COMPILE_OPTIONS "-Wno-cpp")
 

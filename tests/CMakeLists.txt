@@ -11,7 +11,8 @@ add_executable(tubule_tests
   fiber_spline_test.cpp
   fiber_walk_test.cpp
   lattice_test.cpp
-  structure_writer_test.cpp)
+  structure_writer_test.cpp
+  dna_test.cpp)
 target_link_libraries(tubule_tests PRIVATE tubule::export tubule::model tubule::dynamics tubule::cap tubule::lattice tubule::molecule GTest::gtest GTest::gtest_main)
 tubule_set_options(tubule_tests)
 target_compile_definitions(tubule_tests PRIVATE

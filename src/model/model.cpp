@@ -15,6 +15,7 @@ Model build_model(const Scene& scene) {
                                             static_cast<std::uint64_t>(scene.scene.seed), dir);
   }
   if (scene.assembly) model.assembly = build_assembly(*scene.assembly, static_cast<std::uint64_t>(scene.scene.seed));
+  if (scene.dna) model.dna = build_dna(*scene.dna, static_cast<std::uint64_t>(scene.scene.seed));
   return model;
 }
 
@@ -23,6 +24,7 @@ namespace {
 void evaluate_positions(const Model& model, double t, Frame& out) {
   out.resize(0);
   if (model.assembly) evaluate_assembly(*model.assembly, t, out);
+  if (model.dna) evaluate_dna(*model.dna, t, out);
   out.time_s = t;
 }
 

@@ -5,6 +5,7 @@
 
 #include "anim/frame.h"
 #include "assembly/assembly.h"
+#include "dna/dna.h"
 #include "cap/cap.h"
 #include "scene/scene.h"
 
@@ -15,6 +16,7 @@ namespace tubule {
 struct Model {
   Scene scene;
   std::optional<AssemblyModel> assembly;
+  std::optional<DnaModel> dna;
   std::optional<CapModel> microtubules;  // the cap generator's microtubules (appended after the rest)
 };
 

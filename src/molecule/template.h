@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -36,6 +37,9 @@ struct MoleculeTemplate {
   std::array<std::vector<Sphere>, kLodCount> lods;
   Vec3 bounds_min_nm{0.0f}, bounds_max_nm{0.0f};  // of the finest level, spheres included
   float bounding_radius_nm = 0.0f;                // about the local origin
+  // Linear RGB of this kind of molecule, used for instances that are not tubulin (Frame::subunit
+  // None), e.g. the DNA groups; unset = the renderer's generic colour.
+  std::optional<Vec3> colour;
 
   const std::vector<Sphere>& at(Lod lod) const { return lods[static_cast<int>(lod)]; }
 };

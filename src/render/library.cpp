@@ -1,6 +1,7 @@
 #include "render/library.h"
 
 #include "core/error.h"
+#include "molecule/dna_template.h"
 #include "molecule/tubulin.h"
 
 namespace tubule {
@@ -9,6 +10,10 @@ MoleculeLibrary build_library(const Scene& scene) {
   MoleculeLibrary lib;
   if (scene.assembly) {
     lib.templates.push_back(sphere_template(static_cast<float>(scene.assembly->molecule_radius_nm), "assembly molecule"));
+    return lib;
+  }
+  if (scene.dna) {
+    for (auto& t : dna_templates()) lib.templates.push_back(std::move(t));
     return lib;
   }
   const MoleculeParams& m = scene.molecule;

@@ -494,6 +494,7 @@ void Renderer::Impl::set_frame(const Frame& f, const Camera& camera, const Rende
 Vec3 Renderer::Impl::base_colour(std::size_t k, float dist, bool tube) const {
   const Frame& f = *frame;
   Vec3 close = molecule_colour(f.subunit[k], f.nucleotide[k]);
+  if (const auto& c = lib.templates[f.template_id[k]].colour; c && f.subunit[k] == Subunit::None) close = *c;
   if (f.mt[k] < 0) return close;
   float span = std::max(1e-3f, s.colour_blend_end_nm - s.colour_blend_start_nm);
   float b = tube ? 1.0f : smoothstep01((dist - s.colour_blend_start_nm) / span);

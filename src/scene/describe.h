@@ -91,6 +91,7 @@ void describe(V& v, AssemblyParams& p) {
 }  // namespace tubule
 
 #include "scene/describe_render.h"  // [molecule], [render], [camera]: needs FieldInfo and EnumName above
+#include "scene/describe_dna.h"     // [dna]
 #include "scene/describe_cap.h"     // [microtubules] with .lattice, .dynamics, .cap
 
 namespace tubule {
@@ -99,6 +100,7 @@ template <class V>
 void describe(V& v, Scene& s) {
   v.table({"scene", "", "global settings"}, s.scene);
   v.optional_table({"assembly", "", "a generic instanced assembly (paper Fig. 2)"}, s.assembly);
+  v.optional_table({"dna", "", "a procedural B-DNA and its unwinding into a ladder (paper Fig. 14)"}, s.dna);
   v.optional_table({"microtubules", "", "dynamic microtubules: lattice, length over time, cap generator (paper 5)"},
                    s.microtubules);
   v.table({"molecule", "", "what the instances look like: built-in tubulin or a PDB/mmCIF structure, levels of detail"},

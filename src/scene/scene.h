@@ -4,6 +4,7 @@
 #pragma once
 
 #include "assembly/assembly.h"
+#include "dna/dna.h"
 #include "cap/microtubules.h"
 #include "scene/render_params.h"
 
@@ -23,6 +24,7 @@ struct SceneSettings {
 struct Scene {
   SceneSettings scene;
   std::optional<AssemblyParams> assembly;  // the generic framework demo (paper Fig. 2)
+  std::optional<DnaParams> dna;            // B-DNA unwinding (paper Fig. 14)
   std::optional<MicrotubulesParams> microtubules;  // dynamic microtubules (paper section 5)
   MoleculeParams molecule;  // what the instances look like (render layer)
   RenderParams render;      // how they are rendered
@@ -32,7 +34,7 @@ struct Scene {
 
   std::int64_t frame_count() const;             // frames in [0, duration_s]
   double frame_time(std::int64_t frame) const;  // s
-  bool operator==(const Scene& o) const { return scene == o.scene && assembly == o.assembly && microtubules == o.microtubules && molecule == o.molecule && render == o.render &&
+  bool operator==(const Scene& o) const { return scene == o.scene && assembly == o.assembly && dna == o.dna && microtubules == o.microtubules && molecule == o.molecule && render == o.render &&
                                          camera == o.camera; }
 };
 

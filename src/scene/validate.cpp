@@ -8,6 +8,42 @@
 #include <cmath>
 
 namespace tubule {
+namespace {
+
+void validate_dna(const Scene& scene, const SceneLocations& where, std::vector<Diagnostic>& errors,
+                  std::vector<Diagnostic>& warnings) {
+  auto err = [&](const std::string& path, std::string msg) { errors.push_back({where.at(path), std::move(msg)}); };
+  auto warn = [&](const std::string& path, std::string msg) { warnings.push_back({where.at(path), std::move(msg)}); };
+  const DnaParams& d = *scene.dna;
+  for (char c : d.sequence) {
+    if (std::string_view("ACGTacgt").find(c) == std::string_view::npos) {
+      err("dna.sequence", fmt::format("'dna.sequence' may hold only the letters A, C, G and T, found '{}'", c));
+      break;
+    }
+  }
+  const DnaUnwindParams& u = d.unwind;
+  if (!(u.end_s >= u.start_s))
+    err("dna.unwind.end_s", fmt::format("'dna.unwind.end_s' = {} must not be before start_s = {}", u.end_s, u.start_s));
+  else if (u.travel_s > u.end_s - u.start_s)
+    err("dna.unwind.travel_s", fmt::format("'dna.unwind.travel_s' = {} is longer than the transition window end_s - "
+                                           "start_s = {}",
+                                           u.travel_s, u.end_s - u.start_s));
+  if (u.end_s > scene.scene.duration_s)
+    warn("dna.unwind.end_s", fmt::format("'dna.unwind.end_s' = {} s is after the end of the animation (scene.duration_s "
+                                         "= {} s)",
+                                         u.end_s, scene.scene.duration_s));
+  if (d.point.size() == 1)
+    err("dna.point", "'dna.point' needs at least two [[dna.point]] tables (or none, for a straight DNA along +z)");
+  for (std::size_t k = 1; k < d.point.size(); ++k) {
+    const DnaPoint &a = d.point[k - 1], &b = d.point[k];
+    if (a == b) {
+      err(fmt::format("dna.point[{}]", k), fmt::format("'dna.point[{}]' repeats the point before it", k));
+      break;
+    }
+  }
+}
+
+}  // namespace
 
 // [microtubules]: the lattice, the length source (a measured trace is read here, so its errors carry
 // its own file and line) and the keys that must not be combined.
@@ -85,10 +121,16 @@ void validate_scene(const Scene& scene, const SceneLocations& where, std::vector
                                           "the scene and in $TUBULE_DATA_DIR)",
                                           scene.molecule.structure));
   }
-  if (!scene.assembly) {
-    errors.push_back({{where.file, 1, 1}, "the scene has nothing to animate: add an [assembly] table"});
+  if (!scene.assembly && !scene.dna) {
+    errors.push_back({{where.file, 1, 1}, "the scene has nothing to animate: add an [assembly] or a [dna] table"});
     return;
   }
+  if (scene.assembly && scene.dna) {
+    err("dna", "a scene holds one kind of model: [assembly] or [dna], not both (their molecule templates differ)");
+    return;
+  }
+  if (scene.dna) validate_dna(scene, where, errors, warnings);
+  if (!scene.assembly) return;
   const AssemblyParams& a = *scene.assembly;
   if (a.states.size() < 2) {
     err("assembly", fmt::format("'assembly' needs at least two [[assembly.state]] tables, found {}", a.states.size()));
