@@ -2,6 +2,7 @@ add_executable(tubule
   tubule/main.cpp
   tubule/cmd_validate.cpp
   tubule/cmd_export.cpp
+  tubule/export_glb.cpp
   tubule/cmd_simulate.cpp
   tubule/cmd_fit.cpp
   tubule/cmd_schema.cpp

@@ -55,8 +55,8 @@ tubule_layer(model
   DEPS tubule::scene)
 
 tubule_layer(export
-  SOURCES export/instance_csv.cpp export/structure_writer.cpp
-  DEPS tubule::model)
+  SOURCES export/instance_csv.cpp export/structure_writer.cpp export/gltf_writer.cpp
+  DEPS tubule::model tubule::molecule)
 
 # gemmi is header-only and slow to compile: only molecule/structure_gemmi.cpp includes it.
 add_library(gemmi_headers INTERFACE)

@@ -1,4 +1,5 @@
 include(GoogleTest)
+find_package(TinyGLTF CONFIG REQUIRED)  # an independent reader for the glTF export tests
 add_executable(tubule_tests
   core_test.cpp
   anim_test.cpp
@@ -12,11 +13,19 @@ add_executable(tubule_tests
   fiber_walk_test.cpp
   lattice_test.cpp
   structure_writer_test.cpp
-  dna_test.cpp)
-target_link_libraries(tubule_tests PRIVATE tubule::export tubule::model tubule::dynamics tubule::cap tubule::lattice tubule::molecule GTest::gtest GTest::gtest_main)
+  dna_test.cpp
+  gltf_writer_test.cpp
+  render_farm_test.cpp)
+target_link_libraries(tubule_tests PRIVATE tubule::export tubule::model tubule::dynamics tubule::cap tubule::lattice tubule::molecule GTest::gtest GTest::gtest_main TinyGLTF::TinyGLTF)
 tubule_set_options(tubule_tests)
 target_compile_definitions(tubule_tests PRIVATE
   TUBULE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TUBULE_BINARY="$<TARGET_FILE:tubule>")
 add_dependencies(tubule_tests tubule)
 gtest_discover_tests(tubule_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "TUBULE_DATA_DIR=${PROJECT_SOURCE_DIR}/../shared/data")
+# Real clients read the exports: Blender imports the .glb, PyMOL loads the PDB and mmCIF (headless,
+# bounded waits; skipped where the program is not installed).
+foreach(client blender_glb pymol_structures)
+  add_test(NAME clients.${client} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/clients/${client}.sh $<TARGET_FILE:tubule> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(clients.${client} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+endforeach()

@@ -109,8 +109,12 @@ void format_coordinate(fmt::memory_buffer& buf, double x_a) {
 
 }  // namespace
 
-void write_structure_pdb(const Frame& f, std::ostream& out) {
+void write_structure_models_pdb(std::span<const Frame> frames, std::ostream& out) {
+  TUBULE_CHECK(!frames.empty());
+  for (std::size_t model = 0; model < frames.size(); ++model) {
+  const Frame& f = frames[model];
   AtomPlan plan = plan_atoms(f);
+  if (model == 0) {
   out << "REMARK   1 TUBULE PSEUDO-ATOM MODEL: ONE CA PER TUBULIN MONOMER (TUA ALPHA, TUB BETA).\n"
          "REMARK   1 CHAIN = PROTOFILAMENT (A = PF 0); RESIDUE = 2 ROW + 1 (ALPHA), 2 ROW + 2 (BETA).\n"
          "REMARK   1 SEGID = MICROTUBULE; B-FACTOR = NUCLEOTIDE (0 GDP, 1 GTP, 0.5 NONE).\n"
@@ -119,6 +123,9 @@ void write_structure_pdb(const Frame& f, std::ostream& out) {
          "REMARK   1 MMCIF (--format cif) HAS NO SUCH LIMITS.\n";
   if (plan.several_mts)
     out << "REMARK   1 SEVERAL MICROTUBULES: CHAINS REPEAT, TOLD APART BY SEGID ONLY; PREFER MMCIF.\n";
+  if (frames.size() > 1) out << "REMARK   1 ONE MODEL PER FRAME, FROM THE FIRST FRAME EXPORTED.\n";
+  }
+  if (frames.size() > 1) out << fmt::format("MODEL     {:>4}\n", model + 1);
   fmt::memory_buffer buf;
   long long serial = 0;
   for (std::size_t j = 0; j < plan.order.size(); ++j) {
@@ -141,11 +148,13 @@ void write_structure_pdb(const Frame& f, std::ostream& out) {
     }
     out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
   }
+  if (frames.size() > 1) out << "ENDMDL\n";
+  }
   out << "END\n";
 }
 
-void write_structure_cif(const Frame& f, std::ostream& out) {
-  AtomPlan plan = plan_atoms(f);
+void write_structure_models_cif(std::span<const Frame> frames, std::ostream& out) {
+  TUBULE_CHECK(!frames.empty());
   out << "data_tubule\n"
          "# tubule pseudo-atom model: one CA per tubulin monomer (TUA alpha, TUB beta); chain = protofilament\n"
          "# (A = pf 0, with the microtubule index appended when there are several); residue = 2 row + 1\n"
@@ -169,19 +178,33 @@ void write_structure_cif(const Frame& f, std::ostream& out) {
          "_atom_site.auth_seq_id\n"
          "_atom_site.auth_asym_id\n"
          "_atom_site.pdbx_PDB_model_num\n";
-  fmt::memory_buffer buf;
   long long serial = 0;
+  for (std::size_t model = 0; model < frames.size(); ++model) {
+  const Frame& f = frames[model];
+  AtomPlan plan = plan_atoms(f);
+  fmt::memory_buffer buf;
   for (std::size_t k : plan.order) {
     buf.clear();
     std::string chain(1, chain_letter(f.pf[k]));
     if (plan.several_mts && f.mt[k] >= 0) chain += std::to_string(f.mt[k]);
     int entity = f.subunit[k] == Subunit::Beta ? 2 : 1;
-    fmt::format_to(std::back_inserter(buf), "ATOM {} C CA . {} {} {} {} ? {:.3f} {:.3f} {:.3f} 1.00 {:.2f} {} {} 1\n",
+    fmt::format_to(std::back_inserter(buf), "ATOM {} C CA . {} {} {} {} ? {:.3f} {:.3f} {:.3f} 1.00 {:.2f} {} {} {}\n",
                    ++serial, residue_name(f.subunit[k]), chain, entity, plan.residue[k], 10.0 * f.px[k],
-                   10.0 * f.py[k], 10.0 * f.pz[k], b_factor(f.nucleotide[k]), plan.residue[k], chain);
+                   10.0 * f.py[k], 10.0 * f.pz[k], b_factor(f.nucleotide[k]), plan.residue[k], chain, model + 1);
     out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
   }
+  }
   out << "#\n";
+}
+
+void write_structure_pdb(const Frame& f, std::ostream& out) { write_structure_models_pdb(std::span<const Frame>(&f, 1), out); }
+void write_structure_cif(const Frame& f, std::ostream& out) { write_structure_models_cif(std::span<const Frame>(&f, 1), out); }
+
+void write_structure_models_file(std::span<const Frame> frames, const std::filesystem::path& path, StructureFormat format) {
+  write_file_atomically(path, [&](std::ostream& out) {
+    if (format == StructureFormat::Pdb) write_structure_models_pdb(frames, out);
+    else write_structure_models_cif(frames, out);
+  });
 }
 
 void write_structure_file(const Frame& frame, const std::filesystem::path& path, StructureFormat format) {

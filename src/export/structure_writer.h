@@ -27,6 +27,7 @@
 
 #include <filesystem>
 #include <ostream>
+#include <span>
 #include <string>
 
 namespace tubule {
@@ -40,5 +41,13 @@ std::string hybrid36(int width, long long value, const char* what = "number");
 void write_structure_pdb(const Frame& frame, std::ostream& out);
 void write_structure_cif(const Frame& frame, std::ostream& out);
 void write_structure_file(const Frame& frame, const std::filesystem::path& path, StructureFormat format);  // atomic
+
+// Several frames as the models of one file, numbered from 1 (PyMOL: states; ChimeraX: a trajectory):
+// PDB MODEL/ENDMDL records (serials restart in each model), mmCIF pdbx_PDB_model_num. One frame
+// writes exactly what the single-frame functions write.
+void write_structure_models_pdb(std::span<const Frame> frames, std::ostream& out);
+void write_structure_models_cif(std::span<const Frame> frames, std::ostream& out);
+void write_structure_models_file(std::span<const Frame> frames, const std::filesystem::path& path,
+                                 StructureFormat format);  // atomic
 
 }  // namespace tubule

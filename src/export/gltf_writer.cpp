@@ -1,0 +1,363 @@
+#include "export/gltf_writer.h"
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <map>
+
+namespace tubule {
+namespace {
+
+// ---- geometry --------------------------------------------------------------------------------
+
+struct UnitSphere {
+  std::vector<Vec3> v;
+  std::vector<std::uint32_t> tri;
+};
+
+UnitSphere icosphere(int subdivisions) {
+  const float a = 0.525731112119133606f, b = 0.850650808352039932f;  // unit icosahedron (1, phi) / |.|
+  UnitSphere s;
+  s.v = {{-a, b, 0}, {a, b, 0}, {-a, -b, 0}, {a, -b, 0}, {0, -a, b}, {0, a, b},
+         {0, -a, -b}, {0, a, -b}, {b, 0, -a}, {b, 0, a}, {-b, 0, -a}, {-b, 0, a}};
+  s.tri = {0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8,
+           3, 9, 4, 3, 4, 2, 3, 2, 6, 3, 6, 8, 3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1};
+  for (int level = 0; level < subdivisions; ++level) {
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
+    auto midpoint = [&](std::uint32_t i, std::uint32_t j) {
+      auto key = std::minmax(i, j);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      s.v.push_back(glm::normalize(s.v[i] + s.v[j]));
+      auto k = static_cast<std::uint32_t>(s.v.size() - 1);
+      mid.emplace(key, k);
+      return k;
+    };
+    std::vector<std::uint32_t> next;
+    for (std::size_t t = 0; t < s.tri.size(); t += 3) {
+      std::uint32_t i = s.tri[t], j = s.tri[t + 1], k = s.tri[t + 2];
+      std::uint32_t ij = midpoint(i, j), jk = midpoint(j, k), ki = midpoint(k, i);
+      next.insert(next.end(), {i, ij, ki, j, jk, ij, k, ki, jk, ij, jk, ki});
+    }
+    s.tri = std::move(next);
+  }
+  return s;
+}
+
+const UnitSphere& unit_sphere_for(std::size_t spheres) {
+  static const std::array<UnitSphere, 3> kLevels = {icosphere(0), icosphere(1), icosphere(2)};
+  return spheres <= 64 ? kLevels[2] : (spheres <= 4096 ? kLevels[1] : kLevels[0]);
+}
+
+// The scene's z-up to glTF's y-up.
+Vec3 to_gltf(const Vec3& p) { return {p.x, p.z, -p.y}; }
+std::array<float, 4> to_gltf_xyzw(Quat q) {
+  q = glm::normalize(q);
+  return {q.x, q.z, -q.y, q.w};
+}
+
+std::uint64_t mesh_bytes(std::size_t spheres) {
+  const UnitSphere& u = unit_sphere_for(spheres);
+  return spheres * (u.v.size() * 24 + u.tri.size() * 4);
+}
+
+// ---- planning: meshes (template x colour) and the instances of each ----------------------------
+
+struct Plan {
+  std::vector<Vec3> colours;
+  struct Mesh {
+    std::uint16_t template_id;
+    std::size_t colour;
+    std::vector<std::uint32_t> members;  // instance indices
+  };
+  std::vector<Mesh> meshes;
+  std::vector<std::uint32_t> mesh_of;  // per instance
+};
+
+Plan plan(const MoleculeLibrary& lib, const Frame& f, const InstanceColour& colour) {
+  Plan p;
+  std::map<std::pair<std::uint16_t, std::size_t>, std::size_t> index;
+  p.mesh_of.resize(f.size());
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    TUBULE_CHECK_LT(static_cast<std::size_t>(f.template_id[k]), lib.templates.size());
+    Vec3 c = colour(f, k);
+    std::size_t ci = 0;
+    while (ci < p.colours.size() && p.colours[ci] != c) ++ci;
+    if (ci == p.colours.size()) p.colours.push_back(c);
+    auto [it, inserted] = index.try_emplace({f.template_id[k], ci}, p.meshes.size());
+    if (inserted) p.meshes.push_back({f.template_id[k], ci, {}});
+    p.meshes[it->second].members.push_back(static_cast<std::uint32_t>(k));
+    p.mesh_of[k] = static_cast<std::uint32_t>(it->second);
+  }
+  return p;
+}
+
+std::string with_commas(std::uint64_t n) {
+  std::string digits = std::to_string(n), out;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) out.push_back(',');
+    out.push_back(digits[i]);
+  }
+  return out;
+}
+
+std::string megabytes(std::uint64_t bytes) {
+  if (bytes < 10000) return fmt::format("{} bytes", bytes);
+  if (bytes < 10000000) return fmt::format("{:.1f} kB", bytes / 1e3);
+  if (bytes < 10000000000ull) return fmt::format("{:.1f} MB", bytes / 1e6);
+  return fmt::format("{:.1f} GB", bytes / 1e9);
+}
+
+// ---- the GLB writer ------------------------------------------------------------------------------
+
+class GlbBuilder {
+ public:
+  // Appends raw bytes as a bufferView; returns its index.
+  std::size_t view(const void* data, std::size_t bytes, int target = 0) {
+    while (bin_.size() % 4) bin_.push_back('\0');
+    std::size_t offset = bin_.size();
+    bin_.append(static_cast<const char*>(data), bytes);
+    views_.push_back(target ? fmt::format(R"({{"buffer":0,"byteOffset":{},"byteLength":{},"target":{}}})", offset, bytes, target)
+                            : fmt::format(R"({{"buffer":0,"byteOffset":{},"byteLength":{}}})", offset, bytes));
+    return views_.size() - 1;
+  }
+  std::size_t accessor(std::size_t view, int component, std::size_t count, const char* type, const std::string& extra = "") {
+    accessors_.push_back(fmt::format(R"({{"bufferView":{},"componentType":{},"count":{},"type":"{}"{}}})", view,
+                                     component, count, type, extra));
+    return accessors_.size() - 1;
+  }
+  std::vector<std::string> meshes, materials, nodes, scene_nodes, samplers, channels;
+  std::vector<std::string> extensions_used;
+
+  std::string json(const std::string& extras) const {
+    fmt::memory_buffer j;
+    auto out = std::back_inserter(j);
+    fmt::format_to(out, R"({{"asset":{{"version":"2.0","generator":"tubule","extras":{}}})", extras);
+    if (!extensions_used.empty()) fmt::format_to(out, R"(,"extensionsUsed":["{}"])", fmt::join(extensions_used, "\",\""));
+    fmt::format_to(out, R"(,"scene":0,"scenes":[{{"name":"tubule","nodes":[{}]}}])", fmt::join(scene_nodes, ","));
+    fmt::format_to(out, R"(,"nodes":[{}],"meshes":[{}],"materials":[{}])", fmt::join(nodes, ","), fmt::join(meshes, ","),
+                   fmt::join(materials, ","));
+    if (!channels.empty())
+      fmt::format_to(out, R"(,"animations":[{{"name":"tubule","samplers":[{}],"channels":[{}]}}])", fmt::join(samplers, ","),
+                     fmt::join(channels, ","));
+    fmt::format_to(out, R"(,"accessors":[{}],"bufferViews":[{}],"buffers":[{{"byteLength":{}}}]}})", fmt::join(accessors_, ","),
+                   fmt::join(views_, ","), padded(bin_.size()));
+    return std::string(j.data(), j.size());
+  }
+
+  void write(std::ostream& out, const std::string& extras) {
+    std::string j = json(extras);
+    while (j.size() % 4) j.push_back(' ');
+    while (bin_.size() % 4) bin_.push_back('\0');
+    std::uint64_t total = 12 + 8 + j.size() + 8 + bin_.size();
+    if (total > 0xFFFFFFFFull)
+      throw InputError({}, fmt::format("the glTF binary would be {}: more than a GLB file can hold (4 GB)", megabytes(total)));
+    auto u32 = [&](std::uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); };
+    u32(0x46546C67u);  // "glTF"
+    u32(2);
+    u32(static_cast<std::uint32_t>(total));
+    u32(static_cast<std::uint32_t>(j.size()));
+    u32(0x4E4F534Au);  // JSON
+    out.write(j.data(), static_cast<std::streamsize>(j.size()));
+    u32(static_cast<std::uint32_t>(bin_.size()));
+    u32(0x004E4942u);  // BIN
+    out.write(bin_.data(), static_cast<std::streamsize>(bin_.size()));
+  }
+
+ private:
+  static std::size_t padded(std::size_t n) { return (n + 3) / 4 * 4; }
+  std::string bin_;
+  std::vector<std::string> views_, accessors_;
+};
+
+constexpr int kFloat = 5126, kUint32 = 5125;
+constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
+
+void add_mesh(GlbBuilder& g, const MoleculeTemplate& t, Lod lod, std::size_t material, const std::string& name) {
+  const auto& spheres = t.at(lod);
+  const UnitSphere& u = unit_sphere_for(spheres.size());
+  std::vector<float> pos, nor;
+  std::vector<std::uint32_t> idx;
+  pos.reserve(spheres.size() * u.v.size() * 3);
+  nor.reserve(pos.capacity());
+  Vec3 lo(1e30f), hi(-1e30f);
+  for (const Sphere& s : spheres) {
+    auto base = static_cast<std::uint32_t>(pos.size() / 3);
+    for (const Vec3& v : u.v) {
+      Vec3 p = to_gltf(s.center_nm + s.radius_nm * v), n = to_gltf(v);
+      pos.insert(pos.end(), {p.x, p.y, p.z});
+      nor.insert(nor.end(), {n.x, n.y, n.z});
+      lo = glm::min(lo, p), hi = glm::max(hi, p);
+    }
+    for (std::uint32_t i : u.tri) idx.push_back(base + i);
+  }
+  std::size_t count = pos.size() / 3;
+  std::size_t pa = g.accessor(g.view(pos.data(), pos.size() * 4, kArrayBuffer), kFloat, count, "VEC3",
+                              fmt::format(R"(,"min":[{},{},{}],"max":[{},{},{}])", lo.x, lo.y, lo.z, hi.x, hi.y, hi.z));
+  std::size_t na = g.accessor(g.view(nor.data(), nor.size() * 4, kArrayBuffer), kFloat, count, "VEC3");
+  std::size_t ia = g.accessor(g.view(idx.data(), idx.size() * 4, kElementArrayBuffer), kUint32, idx.size(), "SCALAR");
+  g.meshes.push_back(fmt::format(R"({{"name":"{}","primitives":[{{"attributes":{{"POSITION":{},"NORMAL":{}}},"indices":{},"material":{}}}]}})",
+                                 name, pa, na, ia, material));
+}
+
+std::string json_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '"' || c == '\\') o.push_back('\\');
+    if (static_cast<unsigned char>(c) >= 0x20) o.push_back(c);
+  }
+  return o;
+}
+
+}  // namespace
+
+std::string GltfEstimate::summary() const {
+  std::string form = nodes == meshes ? fmt::format("{} instanced node{}", nodes, nodes == 1 ? "" : "s")
+                                     : fmt::format("{} animated nodes", with_commas(nodes));
+  return fmt::format("{} instance{} of {} mesh{}, {} frame{} as {}: about {}", with_commas(instances),
+                     instances == 1 ? "" : "s", meshes, meshes == 1 ? "" : "es", frames, frames == 1 ? "" : "s", form,
+                     megabytes(bytes));
+}
+
+GltfEstimate estimate_glb(const MoleculeLibrary& library, const FrameSource& source, const GltfOptions& o,
+                          const InstanceColour& colour) {
+  Frame f;
+  source(o.first_frame, f);
+  Plan p = plan(library, f, colour);
+  GltfEstimate e;
+  e.meshes = p.meshes.size();
+  e.instances = f.size();
+  e.frames = static_cast<std::size_t>(o.last_frame - o.first_frame + 1);
+  std::uint64_t bytes = 2048;
+  for (const auto& m : p.meshes) bytes += mesh_bytes(library.templates[m.template_id].at(o.lod).size()) + 600;
+  if (o.form == GltfForm::Instanced) {
+    e.nodes = p.meshes.size();
+    bytes += 28ull * e.instances + 400ull * e.meshes;
+  } else {
+    e.nodes = e.instances;
+    // Per node: its keyframes, and about 560 bytes of JSON (node, two samplers, channels, accessors, views).
+    bytes += e.instances * (28ull * e.frames + 560ull) + 4ull * e.frames;
+  }
+  e.bytes = bytes;
+  return e;
+}
+
+void check_glb_fits(const GltfEstimate& e, const GltfOptions& o) {
+  if (o.form == GltfForm::Instanced && e.frames != 1)
+    throw InputError({}, fmt::format("the instanced glTF form holds one static frame, and {} frames were asked for: add "
+                                     "--animated for one keyframe per frame, or give a single frame",
+                                     e.frames));
+  if (o.form == GltfForm::Animated && e.nodes > o.max_animated_nodes)
+    throw InputError({}, fmt::format("{}: too many for the animated glTF form (at most {} nodes, one per instance; "
+                                     "viewers slow to a crawl beyond that). Export one static frame in the instanced "
+                                     "form (drop --animated; EXT_mesh_gpu_instancing handles millions), or a smaller scene",
+                                     e.summary(), with_commas(o.max_animated_nodes)));
+  if (e.bytes > o.max_bytes)
+    throw InputError({}, fmt::format("{}: larger than the {} allowed for one GLB file. {}", e.summary(), megabytes(o.max_bytes),
+                                     o.form == GltfForm::Animated
+                                         ? "Use fewer frames (--frames A:B), or one static frame in the instanced form "
+                                           "(drop --animated)"
+                                         : "Use a coarser --lod (beads or blob), or --format csv for the transforms only"));
+}
+
+void write_glb(const std::filesystem::path& path, const MoleculeLibrary& library, const FrameSource& source,
+               const GltfOptions& o, const InstanceColour& colour) {
+  GltfEstimate e = estimate_glb(library, source, o, colour);
+  check_glb_fits(e, o);
+  Frame first;
+  source(o.first_frame, first);
+  Plan p = plan(library, first, colour);
+  GlbBuilder g;
+  for (const Vec3& c : p.colours)
+    g.materials.push_back(fmt::format(
+        R"({{"pbrMetallicRoughness":{{"baseColorFactor":[{},{},{},1],"metallicFactor":0,"roughnessFactor":0.6}}}})", c.x, c.y,
+        c.z));
+  for (std::size_t m = 0; m < p.meshes.size(); ++m) {
+    const auto& mesh = p.meshes[m];
+    const MoleculeTemplate& t = library.templates[mesh.template_id];
+    add_mesh(g, t, o.lod, mesh.colour, json_escape(fmt::format("{} {} {}", t.name, lod_name(o.lod), mesh.colour)));
+  }
+  if (o.form == GltfForm::Instanced) {
+    g.extensions_used.push_back("EXT_mesh_gpu_instancing");
+    for (std::size_t m = 0; m < p.meshes.size(); ++m) {
+      const auto& members = p.meshes[m].members;
+      std::vector<float> tr, rot;
+      tr.reserve(members.size() * 3);
+      rot.reserve(members.size() * 4);
+      for (std::uint32_t k : members) {
+        Transform x = first.transform(k);
+        Vec3 q = to_gltf(x.position);
+        tr.insert(tr.end(), {q.x, q.y, q.z});
+        auto r = to_gltf_xyzw(x.rotation);
+        rot.insert(rot.end(), r.begin(), r.end());
+      }
+      std::size_t ta = g.accessor(g.view(tr.data(), tr.size() * 4), kFloat, members.size(), "VEC3");
+      std::size_t ra = g.accessor(g.view(rot.data(), rot.size() * 4), kFloat, members.size(), "VEC4");
+      g.scene_nodes.push_back(std::to_string(g.nodes.size()));
+      g.nodes.push_back(fmt::format(
+          R"({{"name":"{} x{}","mesh":{},"extensions":{{"EXT_mesh_gpu_instancing":{{"attributes":{{"TRANSLATION":{},"ROTATION":{}}}}}}}}})",
+          json_escape(library.templates[p.meshes[m].template_id].name), members.size(), m, ta, ra));
+    }
+  } else {
+    const std::size_t n = first.size(), frames = e.frames;
+    std::vector<float> tr(n * frames * 3), rot(n * frames * 4);  // node-major: all frames of node 0 first
+    Frame f;
+    for (std::size_t fi = 0; fi < frames; ++fi) {
+      const Frame* cur = &first;
+      if (fi > 0) {
+        source(o.first_frame + static_cast<std::int64_t>(fi), f);
+        cur = &f;
+      }
+      if (cur->size() != n)
+        throw InputError({}, fmt::format("the scene has {} instances at frame {} but {} at frame {}: the animated glTF form "
+                                         "needs the same instances in every frame; export single frames instead",
+                                         n, o.first_frame, cur->size(), o.first_frame + static_cast<std::int64_t>(fi)));
+      for (std::size_t k = 0; k < n; ++k) {
+        Transform x = cur->transform(k);
+        Vec3 q = to_gltf(x.position);
+        float* t3 = &tr[(k * frames + fi) * 3];
+        t3[0] = q.x, t3[1] = q.y, t3[2] = q.z;
+        auto r = to_gltf_xyzw(x.rotation);
+        // Keep consecutive keys in the same hemisphere so LINEAR interpolation takes the short way.
+        if (fi > 0) {
+          const float* prev = &rot[(k * frames + fi - 1) * 4];
+          if (prev[0] * r[0] + prev[1] * r[1] + prev[2] * r[2] + prev[3] * r[3] < 0.0f)
+            for (float& c : r) c = -c;
+        }
+        std::memcpy(&rot[(k * frames + fi) * 4], r.data(), 16);
+      }
+    }
+    std::vector<float> times(frames);
+    for (std::size_t fi = 0; fi < frames; ++fi) times[fi] = static_cast<float>((o.first_frame + static_cast<double>(fi)) / o.fps);
+    std::size_t time_acc = g.accessor(g.view(times.data(), times.size() * 4), kFloat, frames, "SCALAR",
+                                      fmt::format(R"(,"min":[{}],"max":[{}])", times.front(), times.back()));
+    // One view for all translations and one for all rotations; an accessor per node into each.
+    std::size_t tv = g.view(tr.data(), tr.size() * 4), rv = g.view(rot.data(), rot.size() * 4);
+    for (std::size_t k = 0; k < n; ++k) {
+      std::size_t ta = g.accessor(tv, kFloat, frames, "VEC3", fmt::format(R"(,"byteOffset":{})", k * frames * 12));
+      std::size_t ra = g.accessor(rv, kFloat, frames, "VEC4", fmt::format(R"(,"byteOffset":{})", k * frames * 16));
+      const float* t0 = &tr[k * frames * 3];
+      const float* r0 = &rot[k * frames * 4];
+      std::size_t node = g.nodes.size();
+      g.scene_nodes.push_back(std::to_string(node));
+      g.nodes.push_back(fmt::format(R"({{"name":"{} {}","mesh":{},"translation":[{},{},{}],"rotation":[{},{},{},{}]}})",
+                                    json_escape(library.templates[first.template_id[k]].name), k, p.mesh_of[k], t0[0], t0[1],
+                                    t0[2], r0[0], r0[1], r0[2], r0[3]));
+      std::size_t s = g.samplers.size();
+      g.samplers.push_back(fmt::format(R"({{"input":{},"output":{},"interpolation":"LINEAR"}})", time_acc, ta));
+      g.samplers.push_back(fmt::format(R"({{"input":{},"output":{},"interpolation":"LINEAR"}})", time_acc, ra));
+      g.channels.push_back(fmt::format(R"({{"sampler":{},"target":{{"node":{},"path":"translation"}}}})", s, node));
+      g.channels.push_back(fmt::format(R"({{"sampler":{},"target":{{"node":{},"path":"rotation"}}}})", s + 1, node));
+    }
+  }
+  std::string extras = fmt::format(R"J({{"unit":"nm","up":"+y, scene +z","instances":{},"frames":{},"fps":{},"first_frame":{},"lod":"{}"}})J",
+                                   e.instances, e.frames, o.fps, o.first_frame, lod_name(o.lod));
+  write_file_atomically(path, [&](std::ostream& out) { g.write(out, extras); });
+}
+
+}  // namespace tubule
