@@ -8,6 +8,7 @@ add_executable(tubule
   tubule/cmd_schema.cpp
   tubule/cmd_lattice.cpp
   tubule/cmd_info.cpp
+  tubule/cmd_fibers.cpp
   tubule/cmd_render.cpp)
 target_link_libraries(tubule PRIVATE tubule::export tubule::model tubule::lattice tubule::dynamics tubule::molecule tubule::render CLI11::CLI11)
 tubule_set_options(tubule)

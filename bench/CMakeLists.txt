@@ -7,3 +7,9 @@ add_executable(tubule_cap_bench cap_bench.cpp)
 target_link_libraries(tubule_cap_bench PRIVATE tubule::model benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(tubule_cap_bench PRIVATE TUBULE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 tubule_set_options(tubule_cap_bench)
+
+# The fiber generator benchmark (docs/performance.md, "Fiber generator").
+add_executable(tubule_fiber_bench fiber_bench.cpp)
+target_link_libraries(tubule_fiber_bench PRIVATE tubule::model benchmark::benchmark benchmark::benchmark_main)
+target_compile_definitions(tubule_fiber_bench PRIVATE TUBULE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+tubule_set_options(tubule_fiber_bench)

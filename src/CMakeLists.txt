@@ -27,7 +27,7 @@ tubule_layer(dynamics
   DEPS tubule::anim)
 
 tubule_layer(fiber
-  SOURCES fiber/fiber.cpp fiber/voxel_mask.cpp fiber/compartment.cpp fiber/network.cpp
+  SOURCES fiber/fiber.cpp fiber/voxel_mask.cpp fiber/compartment.cpp fiber/network.cpp fiber/fiber_output.cpp
   DEPS tubule::anim
   PRIVATE_DEPS TIFF::TIFF)
 
@@ -46,7 +46,7 @@ tubule_layer(dna
   DEPS tubule::fiber)
 
 tubule_layer(scene
-  SOURCES scene/scene.cpp scene/scene_io.cpp scene/scene_write.cpp scene/schema_doc.cpp scene/validate.cpp
+  SOURCES scene/scene.cpp scene/scene_io.cpp scene/scene_write.cpp scene/schema_doc.cpp scene/validate.cpp scene/validate_fiber.cpp
   DEPS tubule::assembly tubule::fiber tubule::cap tubule::dna
   PRIVATE_DEPS tomlplusplus::tomlplusplus)
 

@@ -11,6 +11,7 @@ add_executable(tubule_tests
   cap_scene_test.cpp
   fiber_spline_test.cpp
   fiber_walk_test.cpp
+  fiber_scene_test.cpp
   lattice_test.cpp
   structure_writer_test.cpp
   dna_test.cpp
@@ -23,6 +24,11 @@ target_compile_definitions(tubule_tests PRIVATE
   TUBULE_BINARY="$<TARGET_FILE:tubule>")
 add_dependencies(tubule_tests tubule)
 gtest_discover_tests(tubule_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "TUBULE_DATA_DIR=${PROJECT_SOURCE_DIR}/../shared/data")
+
+# Writes the synthetic example mask tests/data/cell-mask.tif (FiberMask.StoredExampleMaskIsTheSyntheticOne checks it).
+add_executable(tubule_make_cell_mask make_cell_mask.cpp)
+target_link_libraries(tubule_make_cell_mask PRIVATE tubule::fiber)
+tubule_set_options(tubule_make_cell_mask)
 # Real clients read the exports: Blender imports the .glb, PyMOL loads the PDB and mmCIF (headless,
 # bounded waits; skipped where the program is not installed).
 foreach(client blender_glb pymol_structures)

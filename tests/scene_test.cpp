@@ -59,7 +59,8 @@ TEST(SceneFiles, WriteThenReadKeepsEveryValue) {
     SCOPED_TRACE(p.string());
     Scene a = read_scene_file(p).scene;
     std::string text = write_scene_string(a);
-    Scene b = read_scene_string(text, "rewritten.toml").scene;
+    // Named beside the original, so data files relative to the scene (masks, traces) are found.
+    Scene b = read_scene_string(text, (p.parent_path() / "rewritten.toml").string()).scene;
     EXPECT_TRUE(a == b) << text;
     EXPECT_EQ(text, write_scene_string(b));  // the written form is a fixed point
   }

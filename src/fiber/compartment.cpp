@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace tubule {
 namespace {
@@ -49,6 +50,12 @@ bool Compartment::contains(const DVec3& p, double margin) const {
                               q[axis] += sign * margin;
                               if (!v.contains(q)) return false;
                             }
+                          // And the eight diagonal directions (staircase corners of the voxels).
+                          const double d = margin / std::sqrt(3.0);
+                          for (int c = 0; c < 8; ++c) {
+                            DVec3 q = p + DVec3(c & 1 ? d : -d, c & 2 ? d : -d, c & 4 ? d : -d);
+                            if (!v.contains(q)) return false;
+                          }
                           return true;
                         },
                     },

@@ -4,7 +4,8 @@
 //
 // contains(p, margin) asks whether the ball of radius `margin` around p is inside, approximately:
 // ellipsoids are shrunk (nucleus grown) by the margin along each semi-axis, a box by the margin on each
-// side, and a mask tests p and the six points at +-margin along the axes. The walk uses a margin so
+// side, and a mask tests p, the six points at +-margin along the axes and the eight at
+// margin along the diagonals. The walk uses a margin so
 // that the smooth spline through its control points (which bulges slightly off the polyline) and the
 // fiber's motion stay inside; network.cpp then checks the finished fibers without approximation.
 #pragma once

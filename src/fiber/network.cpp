@@ -268,8 +268,11 @@ FiberNetwork build_fiber_network(const FiberNetworkParams& params, Compartment c
                                        k, walked_um, params.max_length_um, um_text(pts.back()), comp.describe(),
                                        params.max_redraws, wr.backtracks));
       }
-      // Final check of the spline, cut back before the first point outside (rare: the walk margin
-      // covers the spline's bulge).
+      // Final check of the spline. Where it leaves the compartment (it overshoots the polyline at sharp
+      // deflections by a wall), the polyline around that place is refined by its midpoints, which
+      // pulls the spline onto the polyline, whose steps were checked; after a few refinements, cut
+      // back before the first point outside.
+      int refinements = 0;
       while (pts.size() >= 2) {
         Fiber f = Fiber::through_points(pts);
         double bad = -1.0;
@@ -290,11 +293,25 @@ FiberNetwork build_fiber_network(const FiberNetworkParams& params, Compartment c
           break;
         }
         const std::vector<double>& cs = f.control_point_s_nm();
+        if (refinements < 6) {
+          ++refinements;
+          std::size_t seg = 0;
+          while (seg + 2 < cs.size() && cs[seg + 1] < bad) ++seg;
+          std::size_t lo = seg > 0 ? seg - 1 : 0, hi = std::min(seg + 1, pts.size() - 2);
+          std::vector<DVec3> refined(pts.begin(), pts.begin() + static_cast<std::ptrdiff_t>(lo));
+          for (std::size_t i = lo; i <= hi; ++i) {
+            refined.push_back(pts[i]);
+            refined.push_back(0.5 * (pts[i] + pts[i + 1]));
+          }
+          refined.insert(refined.end(), pts.begin() + static_cast<std::ptrdiff_t>(hi + 1), pts.end());
+          pts = std::move(refined);
+          continue;
+        }
         std::size_t keep = 0;
         while (keep < cs.size() && cs[keep] < bad - walk.step_nm) ++keep;
         keep = std::min(keep, pts.size() - 1);  // always drop at least one point
         notes[k].push_back(fmt::format("fiber {} cut back from {:.1f} to about {:.1f} um: its curve left {} at s = {:.2f} um",
-                                       k, f.length_nm() / kUmToNm, params.step_um * (static_cast<double>(keep) - 1.0),
+                                       k, f.length_nm() / kUmToNm, keep > 0 ? cs[keep - 1] / kUmToNm : 0.0,
                                        comp.describe(), bad / kUmToNm));
         pts.resize(keep);
       }

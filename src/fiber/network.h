@@ -19,8 +19,10 @@
 // control point and tries again from there, at most max_backtracks times per fiber; then the fiber
 // stops early and a warning says so. Every loop is bounded: the work per fiber is at most
 // (steps + backtracks) x redraws draws. Finished fibers are checked every 10 nm against the
-// compartment (with the motion margin only) and cut back before the first point outside, so every
-// sampled point of a fiber at rest is inside.
+// compartment (with the motion margin only); where the spline overshoots the polyline and leaves
+// it (at sharp deflections), the polyline there is refined by midpoints (up to 6 times), and failing
+// that the fiber is cut back before the first point outside (with a warning). So every sampled
+// point of a fiber at rest is inside, and, up to the margin approximation above, of a moving one.
 //
 // Origins: a centrosome (aster), two spindle poles, or explicit seeds; a seed outside the compartment
 // is an InputError. Each fiber k draws from its own stream (seed, kFiberNetworkObject, k,

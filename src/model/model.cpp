@@ -16,6 +16,11 @@ Model build_model(const Scene& scene) {
   }
   if (scene.assembly) model.assembly = build_assembly(*scene.assembly, static_cast<std::uint64_t>(scene.scene.seed));
   if (scene.dna) model.dna = build_dna(*scene.dna, static_cast<std::uint64_t>(scene.scene.seed));
+  if (scene.fibers) {
+    std::filesystem::path dir = scene.source.empty() ? std::filesystem::path() : std::filesystem::path(scene.source).parent_path();
+    Compartment compartment = scene.cell ? make_compartment(scene.cell->compartment, dir) : Compartment();
+    model.fibers = build_fiber_network(*scene.fibers, std::move(compartment), static_cast<std::uint64_t>(scene.scene.seed));
+  }
   return model;
 }
 

@@ -6,6 +6,7 @@
 #include "anim/frame.h"
 #include "assembly/assembly.h"
 #include "dna/dna.h"
+#include "fiber/network.h"
 #include "cap/cap.h"
 #include "scene/scene.h"
 
@@ -17,6 +18,7 @@ struct Model {
   Scene scene;
   std::optional<AssemblyModel> assembly;
   std::optional<DnaModel> dna;
+  std::optional<FiberNetwork> fibers;    // [fibers] in its [cell]: fibers->fibers, ->compartment, ->warnings
   std::optional<CapModel> microtubules;  // the cap generator's microtubules (appended after the rest)
 };
 

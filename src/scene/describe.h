@@ -7,6 +7,7 @@
 //   v.table(const FieldInfo&, T& sub)          nested table, described by describe(v, sub)
 //   v.optional_table(const FieldInfo&, std::optional<T>&)
 //   v.table_array(const FieldInfo&, std::vector<T>&)   T may be a std::variant of structs with `kind`
+//   v.variant_table(const FieldInfo&, std::variant<Ts...>&)  one table whose `kind` picks the alternative
 #pragma once
 
 #include "scene/scene.h"
@@ -92,6 +93,7 @@ void describe(V& v, AssemblyParams& p) {
 
 #include "scene/describe_render.h"  // [molecule], [render], [camera]: needs FieldInfo and EnumName above
 #include "scene/describe_dna.h"     // [dna]
+#include "scene/describe_fiber.h"   // [cell], [fibers]
 #include "scene/describe_cap.h"     // [microtubules] with .lattice, .dynamics, .cap
 
 namespace tubule {
@@ -101,6 +103,9 @@ void describe(V& v, Scene& s) {
   v.table({"scene", "", "global settings"}, s.scene);
   v.optional_table({"assembly", "", "a generic instanced assembly (paper Fig. 2)"}, s.assembly);
   v.optional_table({"dna", "", "a procedural B-DNA and its unwinding into a ladder (paper Fig. 14)"}, s.dna);
+  v.optional_table({"cell", "", "the compartment the fibers grow in (paper 5.1)"}, s.cell);
+  v.optional_table({"fibers", "", "a random-walk fiber network with persistence length (paper 5.1; `tubule fibers`)"},
+                   s.fibers);
   v.optional_table({"microtubules", "", "dynamic microtubules: lattice, length over time, cap generator (paper 5)"},
                    s.microtubules);
   v.table({"molecule", "", "what the instances look like: built-in tubulin or a PDB/mmCIF structure, levels of detail"},

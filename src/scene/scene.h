@@ -5,6 +5,7 @@
 
 #include "assembly/assembly.h"
 #include "dna/dna.h"
+#include "fiber/fiber_params.h"
 #include "cap/microtubules.h"
 #include "scene/render_params.h"
 
@@ -25,6 +26,8 @@ struct Scene {
   SceneSettings scene;
   std::optional<AssemblyParams> assembly;  // the generic framework demo (paper Fig. 2)
   std::optional<DnaParams> dna;            // B-DNA unwinding (paper Fig. 14)
+  std::optional<CellParams> cell;          // the compartment fibers grow in (paper 5.1)
+  std::optional<FiberNetworkParams> fibers;  // the random-walk fiber network (paper 5.1)
   std::optional<MicrotubulesParams> microtubules;  // dynamic microtubules (paper section 5)
   MoleculeParams molecule;  // what the instances look like (render layer)
   RenderParams render;      // how they are rendered
@@ -34,7 +37,7 @@ struct Scene {
 
   std::int64_t frame_count() const;             // frames in [0, duration_s]
   double frame_time(std::int64_t frame) const;  // s
-  bool operator==(const Scene& o) const { return scene == o.scene && assembly == o.assembly && dna == o.dna && microtubules == o.microtubules && molecule == o.molecule && render == o.render &&
+  bool operator==(const Scene& o) const { return scene == o.scene && assembly == o.assembly && dna == o.dna && microtubules == o.microtubules && cell == o.cell && fibers == o.fibers && molecule == o.molecule && render == o.render &&
                                          camera == o.camera; }
 };
 

@@ -171,6 +171,19 @@ class Reader {
     }
   }
 
+  // One table whose `kind` picks the alternative of a variant; absent: the default is kept.
+  template <class... Ts>
+  void variant_table(const FieldInfo& info, std::variant<Ts...>& value) {
+    const toml::node* n = get(info);
+    if (!n) return;
+    const toml::table* t = n->as_table();
+    if (!t) return type_error(info, *n, "a table with a `kind`");
+    Reader child(*t, qualified(info.key), locs_, errors_);
+    std::variant<Ts...> item = value;
+    if (child.read_variant(item, *n)) value = std::move(item);
+    child.finish();
+  }
+
   // Reports the keys of this table that no describe() asked for.
   void finish() {
     for (auto&& [key, node] : table_) {

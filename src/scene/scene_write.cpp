@@ -64,6 +64,19 @@ class Writer {
     }
   }
 
+  template <class... Ts>
+  void variant_table(const FieldInfo& info, std::variant<Ts...>& value) {
+    Writer child(join(info.key));
+    child.doc_ = std::string(info.doc);
+    std::visit(
+        [&](auto& alt) {
+          child.line({"kind", "", "which kind of table this is"}, toml_string(std::decay_t<decltype(alt)>::kind));
+          describe(child, alt);
+        },
+        value);
+    children_ += child.render(false);
+  }
+
   std::string render(bool array_item) const {
     std::string out;
     if (!header_.empty()) {

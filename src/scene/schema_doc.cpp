@@ -74,6 +74,19 @@ class DocWriter {
     });
   }
 
+  template <class... Ts>
+  void variant_table(const FieldInfo& info, std::variant<Ts...>& /*value*/) {
+    nested_.push_back([this, info]() {
+      auto one = [&]<class A>(A*) {
+        A alt{};
+        DocWriter child(join(info.key), fmt::format("{}; this kind: `kind = \"{}\"`", info.doc, A::kind), out_);
+        describe(child, alt);
+        child.flush(fmt::format("[{}] kind = \"{}\"", child.header_, A::kind));
+      };
+      (one(static_cast<Ts*>(nullptr)), ...);
+    });
+  }
+
   void flush(const std::string& title) {
     if (!rows_.empty() || !header_.empty()) {
       out_ += fmt::format("\n### `{}`\n\n", title);

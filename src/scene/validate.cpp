@@ -4,6 +4,7 @@
 #include "dynamics/trace_csv.h"
 #include "lattice/lattice_spec.h"
 #include "scene/render_params.h"
+#include "scene/validate_fiber.h"
 
 #include <cmath>
 
@@ -112,6 +113,10 @@ void validate_scene(const Scene& scene, const SceneLocations& where, std::vector
   auto err = [&](const std::string& path, std::string msg) { errors.push_back({where.at(path), std::move(msg)}); };
   auto warn = [&](const std::string& path, std::string msg) { warnings.push_back({where.at(path), std::move(msg)}); };
 
+  if (scene.fibers || scene.cell) {
+    validate_fiber_scene(scene, where, errors, warnings);
+    if (!scene.assembly && !scene.dna && !scene.microtubules) return;  // a fiber network is enough to show
+  }
   if (scene.microtubules) {
     validate_microtubules(scene, where, errors, warnings);
     if (!scene.assembly) return;

@@ -1,0 +1,67 @@
+// `tubule fibers`: generate a scene's fiber network (paper section 5.1) and write the paths as CSV
+// (fiber,index,s_um,x_um,y_um,z_um) and, optionally, a three-view SVG with the compartment's outline,
+// so the network can be seen and checked without the renderer.
+#include "commands.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "fiber/fiber_output.h"
+#include "model/model.h"
+#include "scene_loading.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+namespace tubule::cli {
+
+void add_fibers_command(CLI::App& app, GlobalOptions& global) {
+  struct Opts {
+    std::string scene;
+    std::string output;
+    std::string svg;
+    double time_s = 0.0;
+    double step_nm = 100.0;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* cmd = app.add_subcommand(
+      "fibers",
+      "Generate the fiber network of a scene's [fibers] (random walks with persistence length inside its\n"
+      "[cell] compartment) and write the paths as CSV fiber,index,s_um,x_um,y_um,z_um ('-' = stdout).\n"
+      "Example:\n"
+      "  tubule fibers scenes/aster.toml -o fibers.csv --svg fibers.svg --time 2.5");
+  cmd->add_option("scene", o->scene, "scene file (TOML) with a [fibers] table")->required()->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", o->output, "fibers CSV to write ('-' = stdout)");
+  cmd->add_option("--svg", o->svg, "also write a three-view projection (top, front, side) as SVG");
+  cmd->add_option("--time", o->time_s, "scene time in seconds (the fibers' motion noise)")->check(CLI::Range(0.0, 1e9));
+  cmd->add_option("--step-nm", o->step_nm, "arc-length spacing of the CSV samples (nm)")->check(CLI::Range(0.1, 1e7));
+  cmd->callback([o, &global] {
+    if (o->output.empty() && o->svg.empty()) throw InputError({""}, "tubule fibers: give -o FILE.csv and/or --svg FILE.svg");
+    Scene scene = load_scene(o->scene, global);
+    if (!scene.fibers) throw InputError({o->scene, 1, 1}, "the scene has no [fibers] table: nothing to generate");
+    Model model = build_model(scene);
+    const FiberNetwork& net = *model.fibers;
+    if (!global.quiet)
+      for (const std::string& w : net.warnings) fmt::print(stderr, "warning: {}: {}\n", o->scene, w);
+    std::size_t points = 0;
+    if (!o->output.empty()) {
+      std::string csv = fibers_csv(net, o->time_s, o->step_nm);
+      points = static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')) - 1;
+      if (o->output == "-") std::cout << csv;
+      else write_file_atomically(o->output, csv);
+    }
+    if (!o->svg.empty()) write_file_atomically(o->svg, fibers_svg(net, o->time_s, o->step_nm));
+    if (!global.quiet && o->output != "-") {
+      double total = 0.0;
+      for (const Fiber& f : net.fibers) total += f.length_nm();
+      fmt::print(stderr, "{} fibers, {:.1f} um in all{}{}{}\n", net.fibers.size(), total / 1000.0,
+                 o->output.empty() ? "" : fmt::format(", {} points -> {}", points, o->output),
+                 o->svg.empty() ? "" : fmt::format(", view -> {}", o->svg),
+                 net.warnings.empty() ? "" : fmt::format(" ({} warnings)", net.warnings.size()));
+    }
+  });
+}
+
+}  // namespace tubule::cli

@@ -1,0 +1,106 @@
+#include "scene/validate_fiber.h"
+
+#include "fiber/compartment.h"
+#include "fiber/network.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <optional>
+
+namespace tubule {
+namespace {
+
+// Reads the mask of a [cell.compartment] of kind "mask", reporting problems at the key concerned.
+std::optional<VoxelMask> checked_mask(const MaskParams& m, const SceneLocations& where, std::vector<Diagnostic>& errors) {
+  const std::string base = "cell.compartment.";
+  auto err = [&](const std::string& key, std::string msg) { errors.push_back({where.at(base + key), std::move(msg)}); };
+  if (m.path.empty()) {
+    errors.push_back({where.at("cell.compartment"), "'cell.compartment.path' is required for kind = \"mask\""});
+    return std::nullopt;
+  }
+  std::filesystem::path file = mask_path(m, std::filesystem::path(where.file).parent_path());
+  VoxelMask mask;
+  try {
+    if (m.format == MaskFormat::Raw) {
+      if (m.size_x <= 0 || m.size_y <= 0 || m.size_z <= 0) {
+        err("format", "a raw mask needs its size: set 'cell.compartment.size_x', 'size_y' and 'size_z' (voxels)");
+        return std::nullopt;
+      }
+      std::error_code ec;
+      auto bytes = std::filesystem::file_size(file, ec);
+      if (!ec && static_cast<std::int64_t>(bytes) != m.size_x * m.size_y * m.size_z) {
+        err("size_x", fmt::format("'cell.compartment.size_x/y/z' = {} x {} x {} voxels disagree with the raw mask {}, "
+                                  "which has {} bytes (one byte per voxel)",
+                                  m.size_x, m.size_y, m.size_z, file.string(), bytes));
+        return std::nullopt;
+      }
+      mask = read_mask_raw(file, m.size_x, m.size_y, m.size_z);
+    } else {
+      mask = read_mask_tiff(file);
+    }
+  } catch (const InputError& e) {
+    for (const Diagnostic& d : e.diagnostics())
+      err("path", fmt::format("'cell.compartment.path' = \"{}\": {}", m.path, d.to_string()));
+    return std::nullopt;
+  }
+  const std::int64_t want[3] = {m.size_x, m.size_y, m.size_z}, have[3] = {mask.size_x, mask.size_y, mask.size_z};
+  const char* names[3] = {"size_x", "size_y", "size_z"};
+  bool ok = true;
+  for (int a = 0; a < 3; ++a) {
+    if (want[a] != 0 && want[a] != have[a]) {
+      err(names[a], fmt::format("'cell.compartment.{}' = {} disagrees with the mask {}, which is {} x {} x {} voxels",
+                                names[a], want[a], file.string(), have[0], have[1], have[2]));
+      ok = false;
+    }
+  }
+  if (!ok) return std::nullopt;
+  if (std::count(mask.inside.begin(), mask.inside.end(), std::uint8_t{1}) == 0) {
+    err("path", fmt::format("'cell.compartment.path': the mask {} has no inside voxel (every value is 0)", file.string()));
+    return std::nullopt;
+  }
+  mask.voxel_nm = DVec3(m.voxel_x_um, m.voxel_y_um, m.voxel_z_um) * 1000.0;
+  mask.origin_nm = DVec3(m.origin_x_um, m.origin_y_um, m.origin_z_um) * 1000.0;
+  return mask;
+}
+
+}  // namespace
+
+void validate_fiber_scene(const Scene& scene, const SceneLocations& where, std::vector<Diagnostic>& errors,
+                          std::vector<Diagnostic>& warnings) {
+  auto err = [&](const std::string& path, std::string msg) { errors.push_back({where.at(path), std::move(msg)}); };
+  std::optional<Compartment> comp;
+  if (scene.cell) {
+    if (const auto* m = std::get_if<MaskParams>(&scene.cell->compartment)) {
+      if (auto mask = checked_mask(*m, where, errors))
+        comp = Compartment(Compartment::Mask{std::make_shared<const VoxelMask>(std::move(*mask))});
+    } else {
+      comp = make_compartment(scene.cell->compartment, {});
+    }
+    if (!scene.fibers)
+      warnings.push_back({where.at("cell"), "[cell] has no effect without a [fibers] table growing in it"});
+  } else {
+    comp = Compartment();
+  }
+  if (!scene.fibers) return;
+  const FiberNetworkParams& f = *scene.fibers;
+  if (const auto* s = std::get_if<SeedsParams>(&f.origin); s && s->seed.empty() && f.count > 0)
+    err("fibers.origin", "'fibers.origin' of kind \"seeds\" needs at least one [[fibers.origin.seed]] table");
+  if (const auto* s = std::get_if<SpindleParams>(&f.origin)) {
+    if (s->pole_a_x_um == s->pole_b_x_um && s->pole_a_y_um == s->pole_b_y_um && s->pole_a_z_um == s->pole_b_z_um)
+      err("fibers.origin.pole_b_x_um", "'fibers.origin': the two spindle poles are at the same point");
+  }
+  if (f.step_um > f.max_length_um)
+    err("fibers.step_um", fmt::format("'fibers.step_um' = {} is longer than 'fibers.max_length_um' = {}", f.step_um,
+                                      f.max_length_um));
+  if (!comp) return;
+  for (const OriginPoint& o : origin_points(f.origin)) {
+    if (!comp->contains(o.position_nm))
+      err("fibers." + o.key, fmt::format("'fibers.{}': the origin at ({:g}, {:g}, {:g}) um is outside the compartment, {}",
+                                         o.key, o.position_nm.x / 1000, o.position_nm.y / 1000, o.position_nm.z / 1000,
+                                         comp->describe()));
+  }
+}
+
+}  // namespace tubule
