@@ -1,5 +1,6 @@
 // Fiber generator benchmarks (docs/performance.md, "Fiber generator"): generating the example aster
 // and a 300-fiber x 30 um network, and the cost of sampling a fiber (the lattice's hot path).
+#include "core/parallel.h"
 #include "fiber/network.h"
 #include "model/model.h"
 #include "scene/scene_io.h"
@@ -11,7 +12,9 @@
 namespace tubule {
 namespace {
 
+// Arg: worker threads (1: the CPU time is then the whole work; 2: the 2-core machine).
 void BM_AsterScene(benchmark::State& state) {
+  ThreadLimit limit(static_cast<int>(state.range(0)));
   Scene scene = read_scene_file(std::filesystem::path(TUBULE_SOURCE_DIR) / "scenes/aster.toml").scene;
   Compartment cell = make_compartment(scene.cell->compartment, {});
   std::size_t fibers = 0;
@@ -22,9 +25,10 @@ void BM_AsterScene(benchmark::State& state) {
   }
   state.counters["fibers"] = static_cast<double>(fibers);
 }
-BENCHMARK(BM_AsterScene)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AsterScene)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Network300x30um(benchmark::State& state) {
+  ThreadLimit limit(static_cast<int>(state.range(0)));
   FiberNetworkParams p;
   p.count = 300;
   p.max_length_um = 30.0;
@@ -39,7 +43,7 @@ void BM_Network300x30um(benchmark::State& state) {
   }
   state.counters["fiber_um"] = 300.0 * 30.0;
 }
-BENCHMARK(BM_Network300x30um)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Network300x30um)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 Fiber bench_fiber(bool moving) {
   FiberNetworkParams p;
