@@ -36,7 +36,7 @@ TEST(CapScenes, ExampleScenesReadRoundTripAndEvaluate) {
     SCOPED_TRACE(name);
     SceneReadResult r = read_scene_file(test::scenes_dir() / name);
     ASSERT_TRUE(r.scene.microtubules.has_value());
-    Scene again = read_scene_string(write_scene_string(r.scene), "again.toml").scene;
+    Scene again = read_scene_string(write_scene_string(r.scene), (test::scenes_dir() / "again.toml").string()).scene;
     EXPECT_TRUE(again == r.scene);
     EXPECT_TRUE(r.warnings.empty()) << r.warnings.front().to_string();
     Model m = build_model(r.scene);
@@ -54,9 +54,15 @@ TEST(CapScenes, AsterMicrotubulesEachHaveTheirOwnHistory) {
   Model m = build_model(read_scene_file(test::scenes_dir() / "aster-dynamic.toml").scene);
   ASSERT_TRUE(m.microtubules);
   ASSERT_EQ(m.microtubules->microtubules.size(), 100u);
-  std::set<double> lengths;
-  for (const auto& mt : m.microtubules->microtubules) lengths.insert(mt.length.length_um(10.0));
-  EXPECT_GT(lengths.size(), 50u);
+  // Each history its own: no two share an event time (many simply stall at the fiber end throughout).
+  std::set<double> events;
+  std::size_t count = 0;
+  for (const auto& mt : m.microtubules->microtubules) {
+    const auto& pts = mt.length.points();
+    for (std::size_t k = 1; k + 1 < pts.size(); ++k, ++count) events.insert(pts[k].t_s);
+  }
+  EXPECT_GT(count, 20u);
+  EXPECT_EQ(events.size(), count);
   Frame f = evaluate(m, 10.0);
   std::set<int> ids(f.mt.begin(), f.mt.end());
   EXPECT_EQ(ids.size(), 100u);
@@ -79,9 +85,13 @@ TEST(CapScenes, LengthSourceErrorsNameTheKeyOrTheTraceLine) {
   EXPECT_NE(e.find("scene.toml:5:10: 'microtubules.dynamics.preset' = \"cassimeris1988-invitro\" is not known"),
             std::string::npos) << e;
   EXPECT_NE(e.find("did you mean \"cassimeris1988-invivo\""), std::string::npos) << e;
-  e = errors_of(base + "preset = \"rusan2001-mitosis\"\nrescue_per_s = 0.1\n");
-  EXPECT_NE(e.find("scene.toml:6:16: 'microtubules.dynamics.rescue_per_s' and 'microtubules.dynamics.preset' are both set"),
-            std::string::npos) << e;
+  SceneReadResult both = read_scene_string(base + "preset = \"rusan2001-mitosis\"\nrescue_per_s = 0.1\n", "scene.toml");
+  ASSERT_EQ(both.warnings.size(), 1u);
+  EXPECT_NE(both.warnings[0].to_string().find(
+                "scene.toml:6:16: 'microtubules.dynamics.rescue_per_s' is ignored: 'microtubules.dynamics.preset' = "
+                "\"rusan2001-mitosis\" gives the rates"),
+            std::string::npos)
+      << both.warnings[0].to_string();
   e = errors_of(base + "catastrophe_per_s = -0.5\n");
   EXPECT_NE(e.find("scene.toml:5:21: 'microtubules.dynamics.catastrophe_per_s' = -0.5 is out of range"), std::string::npos)
       << e;

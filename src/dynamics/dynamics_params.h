@@ -19,7 +19,7 @@ enum class LengthSource {
 
 struct DynamicsParams {
   LengthSource source = LengthSource::Stochastic;
-  std::string preset;  // "" = the rates below; else a preset of instability.h (the rates must then be absent)
+  std::string preset;  // "" = the rates below; else a preset of instability.h, which then gives the rates
   // Two-state rates (defaults: Cassimeris, Pryer & Salmon 1988 JCB 107:2223, newt lung cells).
   double growth_um_per_min = 7.2;
   double shrink_um_per_min = 17.3;

@@ -69,11 +69,18 @@ static void validate_microtubules(const Scene& scene, const SceneLocations& wher
       err(dyn + "preset", fmt::format("'{}preset' = \"{}\" is not known: one of \"{}\"{}", dyn, d.preset,
                                       fmt::join(names, "\", \""), hint.empty() ? "" : fmt::format(" (did you mean \"{}\"?)", hint)));
     }
-    for (const char* key : {"growth_um_per_min", "shrink_um_per_min", "catastrophe_per_s", "rescue_per_s", "pause_per_s",
-                            "pause_mean_s"}) {
-      if (where.keys.count(dyn + key))
-        err(dyn + key, fmt::format("'{}{}' and '{}preset' are both set: the preset gives the rates; leave out one", dyn,
-                                   key, dyn));
+    // The preset gives the rates; a rate key set to something else than its default would be ignored.
+    const DynamicsParams defaults;
+    const std::pair<const char*, double> rates[] = {
+        {"growth_um_per_min", d.growth_um_per_min - defaults.growth_um_per_min},
+        {"shrink_um_per_min", d.shrink_um_per_min - defaults.shrink_um_per_min},
+        {"catastrophe_per_s", d.catastrophe_per_s - defaults.catastrophe_per_s},
+        {"rescue_per_s", d.rescue_per_s - defaults.rescue_per_s},
+        {"pause_per_s", d.pause_per_s - defaults.pause_per_s},
+        {"pause_mean_s", d.pause_mean_s - defaults.pause_mean_s}};
+    for (const auto& [key, change] : rates) {
+      if (where.keys.count(dyn + key) && change != 0.0)
+        warn(dyn + key, fmt::format("'{}{}' is ignored: '{}preset' = \"{}\" gives the rates", dyn, key, dyn, d.preset));
     }
   }
   std::vector<std::string> problems;
