@@ -275,7 +275,9 @@ TEST(FiberCli, WritesThePathsAndAThreeViewSvg) {
     ++rows;
     EXPECT_EQ(std::count(line.begin(), line.end(), ','), 5) << line;
     double s = std::stod(line.substr(line.find(',', line.find(',') + 1) + 1));
-    if (s > prev_s && prev_s >= 0.0) EXPECT_LE(s - prev_s, 0.2501) << line;
+    if (s > prev_s && prev_s >= 0.0) {
+      EXPECT_LE(s - prev_s, 0.2501) << line;
+    }
     prev_s = s;
   }
   EXPECT_GT(rows, 120u * 10u);
