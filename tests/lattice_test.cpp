@@ -5,6 +5,7 @@
 #include "lattice/lattice_spec.h"
 
 #include "core/error.h"
+#include "scene/scene_io.h"
 #include "test_paths.h"
 
 #include <gtest/gtest.h>
@@ -13,6 +14,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <numeric>
 
@@ -411,6 +414,33 @@ TEST(Lattice, CompactionExpandsThePlusEnd) {
   EXPECT_NEAR(lat.gtp_region_start_nm(), 800.0, 1e-9);
 }
 
+// Scene keys: errors name the key in the file; a noise that would crack the tube is warned about.
+TEST(LatticeScene, KeysAreCheckedWhereTheyAreWritten) {
+  const std::string base = "[microtubules]\nfiber_length_um = 0.2\n[microtubules.dynamics]\nsource = \"keyframes\"\n"
+                           "length_um = 0.2\n[microtubules.lattice]\n";
+  try {
+    read_scene_string(base + "protofilaments = 0\n", "bad.toml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.toml:7"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'microtubules.lattice.protofilaments'"), std::string::npos) << e.what();
+  }
+  try {
+    read_scene_string(base + "dimer_length_nm = -8.12\n", "bad.toml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'microtubules.lattice.dimer_length_nm'"), std::string::npos) << e.what();
+  }
+  auto noise_warnings = [](const SceneReadResult& r) {
+    int n = 0;
+    for (const Diagnostic& w : r.warnings) n += w.to_string().find("noise_amplitude_nm") != std::string::npos;
+    return n;
+  };
+  EXPECT_EQ(noise_warnings(read_scene_string(base + "noise_amplitude_nm = 4.0\n", "ok.toml")), 0);
+  EXPECT_EQ(noise_warnings(read_scene_string(base + "noise_amplitude_nm = 60.0\nnoise_frequency_per_um = 40\n", "x.toml")),
+            1);
+}
+
 // ---- tubule lattice ----------------------------------------------------------------------------
 
 std::string run_tubule(const std::string& args, int& status) {
@@ -441,6 +471,36 @@ TEST(LatticeCli, PrintsTheDerivedLattice) {
   out = run_tubule("lattice --pf 14 --start 3 --no-seam", status);
   EXPECT_EQ(status, 1);
   EXPECT_NE(out.find("'lattice.seam'"), std::string::npos) << out;
+}
+
+// The example scenes (Figs. 7 and 8) export every monomer as an assembled GDP lattice instance.
+TEST(LatticeCli, ExampleScenesExportAnAssembledLattice) {
+  struct Case {
+    const char* scene;
+    int protofilaments;
+  };
+  for (Case c : {Case{"lattice-13-3.toml", 13}, Case{"lattice-16-4.toml", 16}, Case{"lattice-straight.toml", 13},
+                 Case{"lattice-bent.toml", 13}}) {
+    auto out_path = std::filesystem::temp_directory_path() / (std::string("tubule_") + c.scene + ".csv");
+    int status = -1;
+    std::string out = run_tubule("export " + (test::scenes_dir() / c.scene).string() + " --frame 0 --format csv -o " +
+                                     out_path.string(),
+                                 status);
+    ASSERT_EQ(status, 0) << c.scene << "\n" << out;
+    std::ifstream in(out_path);
+    std::string line;
+    std::getline(in, line);
+    int rows = 0, alpha = 0, max_pf = -1;
+    while (std::getline(in, line)) {
+      ++rows;
+      EXPECT_NE(line.find(",assembled,"), std::string::npos) << c.scene << ": " << line;
+      if (line.find(",alpha,") != std::string::npos) ++alpha;
+      max_pf = std::max(max_pf, std::stoi(line.substr(line.find(',') + 1)));
+    }
+    EXPECT_GT(rows, 500) << c.scene;
+    EXPECT_EQ(2 * alpha, rows) << c.scene;
+    EXPECT_EQ(max_pf, c.protofilaments - 1) << c.scene;
+  }
 }
 
 }  // namespace

@@ -59,6 +59,18 @@ static void validate_microtubules(const Scene& scene, const SceneLocations& wher
       msg.replace(at, 9, "'microtubules.lattice.");
     err("microtubules.lattice." + p.key, msg);
   }
+  // The bending noise (lattice_place.h) turns the cross-section rigidly; its sharpest bend has curvature
+  // 12 A f^2 (smoothstep value noise), and protofilaments on the outside of it stretch by R_N times that.
+  if (const LatticeSpec& l = m.lattice; l.noise_amplitude_nm > 0.0 && l.noise_frequency_per_um > 0.0) {
+    double f_per_nm = l.noise_frequency_per_um / 1000.0;
+    double strain = 12.0 * l.noise_amplitude_nm * f_per_nm * f_per_nm * (l.radius_nm * l.protofilaments / 13.0);
+    if (strain > 0.05)
+      warn("microtubules.lattice.noise_amplitude_nm",
+           fmt::format("'microtubules.lattice.noise_amplitude_nm' = {} at noise_frequency_per_um = {} bends the tube so "
+                       "sharply that tubulins on the outside of a bend separate by up to {:.1f} nm: the tube may not read "
+                       "as solid (lower the amplitude or the frequency)",
+                       l.noise_amplitude_nm, l.noise_frequency_per_um, strain * l.dimer_length_nm / 2.0));
+  }
   const DynamicsParams& d = m.dynamics;
   const std::string dyn = "microtubules.dynamics.";
   if (!d.preset.empty()) {
