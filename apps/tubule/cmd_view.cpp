@@ -26,6 +26,8 @@ void add_view_command(CLI::App& app, GlobalOptions& global) {
   cmd->add_option("--screenshot", opts->screenshot, "write the window to this PNG after --after-frames UI frames, then quit");
   cmd->add_option("--after-frames", opts->after_frames, "UI frames before the screenshot (default 30)")
       ->check(CLI::Range(1, 100000));
+  cmd->add_option("--time", opts->start_time_s, "scene time to open at, in seconds")->check(CLI::Range(0.0, 1e9));
+  cmd->add_option("--tab", opts->open_tab, "panel to open: a scene table (e.g. render, microtubules), View or Files");
   cmd->add_flag("--settle", opts->settle, "the screenshot also waits until the image has all its samples");
   cmd->add_option("--status", opts->status_path, "keep a status file (frames, samples, errors, reloads) for scripts");
   cmd->add_option("--widget-map", opts->widget_map_path, "keep a file of where each widget is (for GUI tests)");

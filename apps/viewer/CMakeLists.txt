@@ -7,5 +7,5 @@ add_library(tubule::viewer ALIAS tubule_viewer)
 target_include_directories(tubule_viewer PUBLIC ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(tubule_viewer
   PUBLIC tubule::render tubule::model
-  PRIVATE glfw PkgConfig::IMGUI PkgConfig::EPOXY OpenGL::OpenGL)
+  PRIVATE glfw PkgConfig::IMGUI PkgConfig::EPOXY OpenGL::OpenGL TBB::tbb)
 tubule_set_options(tubule_viewer)

@@ -37,7 +37,7 @@ std::string range_text(const FieldInfo& info) {
 
 class PanelVisitor {
  public:
-  PanelVisitor(double t, WidgetMap* map, bool tabs) : t_(t), map_(map), tabs_(tabs) {}
+  PanelVisitor(double t, WidgetMap* map, bool tabs, std::string_view select) : t_(t), map_(map), tabs_(tabs), select_(select) {}
   bool changed = false;
 
   void field(const FieldInfo& info, double& v) {
@@ -148,7 +148,8 @@ class PanelVisitor {
       return;
     }
     if (depth_ == 0) {
-      bool open = ImGui::BeginTabItem(std::string(info.key).c_str());
+      bool open = ImGui::BeginTabItem(std::string(info.key).c_str(), nullptr,
+                                      info.key == select_ ? ImGuiTabItemFlags_SetSelected : 0);
       record_item(map_, fmt::format("tab:{}", info.key));
       if (ImGui::IsItemHovered() && !info.doc.empty()) ImGui::SetTooltip("%s", std::string(info.doc).c_str());
       if (!open) return;
@@ -287,14 +288,15 @@ class PanelVisitor {
   double t_;
   WidgetMap* map_;
   bool tabs_;
+  std::string_view select_;
   int depth_ = 0;
   std::string prefix_;
 };
 
 }  // namespace
 
-bool scene_panels(Scene& scene, double t, WidgetMap* map, bool tabs) {
-  PanelVisitor v(t, map, tabs);
+bool scene_panels(Scene& scene, double t, WidgetMap* map, bool tabs, std::string_view select_tab) {
+  PanelVisitor v(t, map, tabs, select_tab);
   if (!tabs) {
     describe(v, scene);
   } else if (ImGui::BeginTabBar("tables", ImGuiTabBarFlags_FittingPolicyScroll)) {

@@ -12,6 +12,7 @@
 
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 struct ImVec2;
@@ -28,8 +29,9 @@ using WidgetMap = std::map<std::string, WidgetRect>;
 
 // Draws the tab bar of parameter panels; returns true when a value was edited. `t` is the current
 // scene time (keys are set there). `map` may be null. With `tabs` false every table is drawn, open,
-// one after the other (tests check that every schema key gets a widget).
-bool scene_panels(Scene& scene, double t, WidgetMap* map, bool tabs = true);
+// one after the other (tests check that every schema key gets a widget). `select_tab` names a tab to
+// bring to the front this frame.
+bool scene_panels(Scene& scene, double t, WidgetMap* map, bool tabs = true, std::string_view select_tab = {});
 
 // The dotted key of every field of the scene's schema, in schema order (the keys the panels record).
 std::vector<std::string> schema_field_keys(Scene& scene);

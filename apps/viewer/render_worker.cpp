@@ -4,6 +4,12 @@
 #include "render/library.h"
 #include "render/renderer.h"
 
+#include <tbb/task_scheduler_observer.h>
+
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -30,6 +36,20 @@ bool same_camera(const std::optional<Camera>& a, const std::optional<Camera>& b)
   return a->position == b->position && a->forward == b->forward && a->up == b->up && a->right == b->right &&
          a->fov_y_rad == b->fov_y_rad && a->focus_nm == b->focus_nm && a->aperture_nm == b->aperture_nm;
 }
+
+// The UI thread must stay responsive while the image refines (at least 20 UI frames per second on
+// 2 cores, docs/performance.md): the render thread and TBB's workers run at a lower priority (nice
+// +10), so they take only the CPU time the UI leaves. Per-thread on Linux: setpriority on the tid.
+void lower_this_thread_priority() { setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 10); }
+
+class BackgroundWorkers : public tbb::task_scheduler_observer {
+ public:
+  BackgroundWorkers() { observe(true); }
+  ~BackgroundWorkers() override { observe(false); }
+  void on_scheduler_entry(bool is_worker) override {
+    if (is_worker) lower_this_thread_priority();
+  }
+};
 
 // The length plots of the timeline: 400 samples per microtubule, at most 64 microtubules.
 std::shared_ptr<const LengthPlots> length_plots(const Model& model) {
@@ -137,6 +157,8 @@ WorkerStatus RenderWorker::status() const {
 }
 
 void RenderWorker::run() {
+  lower_this_thread_priority();
+  static BackgroundWorkers background;  // TBB's workers too, for the life of the process
   State& st = *state_;
   for (;;) {
     std::optional<ViewRequest> req;

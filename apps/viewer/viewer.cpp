@@ -151,24 +151,37 @@ void handle_image_input(App& app, float dt) {
       begin_free_camera(app);
       app.orbit.fly(fwd, right, up, std::min(dt, 0.1f));
     }
-    if (ImGui::IsKeyPressed(GLFW_KEY_R, false) && !io.KeyCtrl) reset_camera(app);
-    if (ImGui::IsKeyPressed(GLFW_KEY_F, false) && app.selected && app.selected->instance >= 0) {
+  }
+  std::vector<std::pair<int, int>> presses;
+  presses.swap(app.key_presses);
+  for (auto [key, mods] : presses) {
+    bool ctrl = (mods & GLFW_MOD_CONTROL) != 0;
+    if (ctrl && key == GLFW_KEY_S) save_scene(app);
+    if (ctrl && key == GLFW_KEY_Q) glfwSetWindowShouldClose(app.window, GLFW_TRUE);
+    if (key == GLFW_KEY_F12) app.screenshot_requested = true;
+    if (io.WantCaptureKeyboard || ctrl) continue;  // typing into a field
+    if (key == GLFW_KEY_R) reset_camera(app);
+    if (key == GLFW_KEY_F && app.selected && app.selected->instance >= 0) {
       begin_free_camera(app);
       app.orbit.focus(app.selected->position, std::max(20.0f, app.orbit.distance_nm * 0.35f));
     }
-    if (ImGui::IsKeyPressed(GLFW_KEY_SPACE, false)) app.playing = !app.playing;
+    if (key == GLFW_KEY_SPACE) app.playing = !app.playing;
     double frame_dt = 1.0 / app.good.scene.fps;
-    if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) app.t = std::min(app.good.scene.duration_s, app.t + frame_dt);
-    if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) app.t = std::max(0.0, app.t - frame_dt);
-    if (ImGui::IsKeyPressed(GLFW_KEY_HOME, false)) app.t = 0.0;
-    for (int k = 0; k < 9 && k < static_cast<int>(app.bookmarks.size()); ++k)
-      if (ImGui::IsKeyPressed(GLFW_KEY_1 + k, false)) {
-        app.follow_scene_camera = false;
-        app.orbit = app.bookmarks[k].view;
-      }
+    if (key == GLFW_KEY_RIGHT) app.t = std::min(app.good.scene.duration_s, app.t + frame_dt);
+    if (key == GLFW_KEY_LEFT) app.t = std::max(0.0, app.t - frame_dt);
+    if (key == GLFW_KEY_HOME) app.t = 0.0;
+    int b = key - GLFW_KEY_1;
+    if (b >= 0 && b < 9 && b < static_cast<int>(app.bookmarks.size())) {
+      app.follow_scene_camera = false;
+      app.orbit = app.bookmarks[static_cast<std::size_t>(b)].view;
+    }
   }
-  if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_S, false)) save_scene(app);
-  if (ImGui::IsKeyPressed(GLFW_KEY_F12, false)) app.screenshot_requested = true;
+}
+
+// Installed before ImGui's backend, which chains to it.
+void on_key(GLFWwindow* window, int key, int /*scancode*/, int action, int mods) {
+  auto* app = static_cast<App*>(glfwGetWindowUserPointer(window));
+  if (app && (action == GLFW_PRESS || action == GLFW_REPEAT)) app->key_presses.emplace_back(key, mods);
 }
 
 void write_status(App& app, double elapsed_s) {
@@ -259,6 +272,7 @@ int run_viewer(const ViewerOptions& options) {
     app.watch.watch(files);
   }
   app.edited = app.checked = app.good;
+  app.t = std::clamp(options.start_time_s, 0.0, app.good.scene.duration_s);
   app.movie_path = std::filesystem::path(app.save_path).replace_extension(".mp4").string();
 
   glfwSetErrorCallback(on_glfw_error);
@@ -276,6 +290,8 @@ int run_viewer(const ViewerOptions& options) {
     throw InputError({}, fmt::format("cannot create an OpenGL 3.3 window: {}", glfw_error));
   }
   glfwMakeContextCurrent(app.window);
+  glfwSetWindowUserPointer(app.window, &app);
+  glfwSetKeyCallback(app.window, on_key);
   glfwSwapInterval(0);  // paced below; under Xvfb there is no vsync anyway
 
   IMGUI_CHECKVERSION();
@@ -367,20 +383,23 @@ int run_viewer(const ViewerOptions& options) {
     ImGui::SetNextWindowSize(ImVec2(panel_w, static_cast<float>(win_h) - timeline_h));
     ImGui::Begin("tubule", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                                         ImGuiWindowFlags_NoTitleBar);
+    std::string_view select = app.frames <= 2 ? std::string_view(options.open_tab) : std::string_view();
+    auto flag = [&](const char* name) { return select == name ? ImGuiTabItemFlags_SetSelected : 0; };
     if (ImGui::BeginTabBar("panels")) {
-      bool params = ImGui::BeginTabItem("Parameters");
+      bool params = ImGui::BeginTabItem("Parameters", nullptr,
+                                        select.empty() || select == "View" || select == "Files" ? 0 : ImGuiTabItemFlags_SetSelected);
       record_item(&app.map, "panel:Parameters");
       if (params) {
-        scene_panels(app.edited, app.t, &app.map);
+        scene_panels(app.edited, app.t, &app.map, true, select);
         ImGui::EndTabItem();
       }
-      bool view = ImGui::BeginTabItem("View");
+      bool view = ImGui::BeginTabItem("View", nullptr, flag("View"));
       record_item(&app.map, "panel:View");
       if (view) {
         draw_view_panel(app);
         ImGui::EndTabItem();
       }
-      bool files = ImGui::BeginTabItem("Files");
+      bool files = ImGui::BeginTabItem("Files", nullptr, flag("Files"));
       record_item(&app.map, "panel:Files");
       if (files) {
         draw_files_panel(app);
@@ -452,7 +471,6 @@ int run_viewer(const ViewerOptions& options) {
     }
     if (options.quit_after_s > 0 && elapsed > options.quit_after_s) glfwSetWindowShouldClose(app.window, GLFW_TRUE);
     if (options.measure_s > 0 && elapsed > options.measure_s) glfwSetWindowShouldClose(app.window, GLFW_TRUE);
-    if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) glfwSetWindowShouldClose(app.window, GLFW_TRUE);
   }
   write_status(app, std::chrono::duration<double>(Clock::now() - start).count());
   if (options.measure_s > 0 && !frame_times.empty()) {

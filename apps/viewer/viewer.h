@@ -26,6 +26,8 @@ struct ViewerOptions {
   double quit_after_s = 0.0;       // > 0: close after this long (a bound for tests)
   double measure_s = 0.0;          // > 0: redraw continuously, print UI frame statistics, quit
   bool measure_orbit = false;      // while measuring, turn the camera every frame
+  double start_time_s = 0.0;        // scene time to open at
+  std::string open_tab;             // panel tab to open: a scene table ("render", "microtubules"), "View", "Files"
   bool quiet = false;
 };
 

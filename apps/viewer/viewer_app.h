@@ -66,6 +66,10 @@ struct App {
   bool has_image = false;
   ImVec2 image_min{0, 0}, image_max{0, 0};
 
+  // Key presses from GLFW's callback (key, mods): ImGui 1.86 has no input queue and misses a press
+  // and release that both land between two UI frames (fast typing, xdotool).
+  std::vector<std::pair<int, int>> key_presses;
+
   // Hooks and statistics.
   WidgetMap map;
   std::string last_map_text;

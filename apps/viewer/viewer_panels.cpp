@@ -104,14 +104,18 @@ void draw_timeline(App& app) {
   ImGui::SameLine();
   ImGui::Checkbox("loop", &app.loop);
   ImGui::SameLine();
-  ImGui::SetNextItemWidth(120);
-  ImGui::SliderFloat("speed", &app.speed, 0.05f, 20.0f, "%.2fx", ImGuiSliderFlags_Logarithmic);
+  ImGui::TextUnformatted("speed");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(110);
+  ImGui::SliderFloat("##speed", &app.speed, 0.05f, 20.0f, "%.2fx", ImGuiSliderFlags_Logarithmic);
   ImGui::SameLine();
   std::int64_t frame = static_cast<std::int64_t>(std::llround(app.t * s.fps));
   std::int64_t last = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor(duration * s.fps + 1e-9)));
+  ImGui::TextUnformatted("  frame");
+  ImGui::SameLine();
   ImGui::SetNextItemWidth(110);
   std::int64_t step = 1;
-  if (ImGui::InputScalar("frame", ImGuiDataType_S64, &frame, &step, nullptr, "%lld")) {
+  if (ImGui::InputScalar("##frame", ImGuiDataType_S64, &frame, &step, nullptr, "%lld")) {
     frame = std::clamp<std::int64_t>(frame, 0, last);
     app.t = static_cast<double>(frame) / s.fps;
   }
