@@ -36,6 +36,7 @@ demo: build
 
 bench: build
 	$(BUILD)/bench/tubule_bench --benchmark_counters_tabular=true
+	cd $(BUILD)/bench && ./tubule_render_bench --final
 
 clean:
 	rm -rf $(BUILD) $(BUILD_ASAN) out

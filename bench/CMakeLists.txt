@@ -13,3 +13,8 @@ add_executable(tubule_fiber_bench fiber_bench.cpp)
 target_link_libraries(tubule_fiber_bench PRIVATE tubule::model benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(tubule_fiber_bench PRIVATE TUBULE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 tubule_set_options(tubule_fiber_bench)
+
+# The renderer benchmark (docs/performance.md, "Renderer"): its own main, a table per bench scene.
+add_executable(tubule_render_bench render_bench.cpp)
+target_link_libraries(tubule_render_bench PRIVATE tubule::render tubule::lattice)
+tubule_set_options(tubule_render_bench)

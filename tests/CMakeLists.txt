@@ -14,10 +14,12 @@ add_executable(tubule_tests
   fiber_scene_test.cpp
   lattice_test.cpp
   structure_writer_test.cpp
+  molecule_test.cpp
+  render_test.cpp
   dna_test.cpp
   gltf_writer_test.cpp
   render_farm_test.cpp)
-target_link_libraries(tubule_tests PRIVATE tubule::export tubule::model tubule::dynamics tubule::cap tubule::lattice tubule::molecule GTest::gtest GTest::gtest_main TinyGLTF::TinyGLTF)
+target_link_libraries(tubule_tests PRIVATE tubule::export tubule::model tubule::dynamics tubule::cap tubule::lattice tubule::molecule tubule::render GTest::gtest GTest::gtest_main TinyGLTF::TinyGLTF)
 tubule_set_options(tubule_tests)
 target_compile_definitions(tubule_tests PRIVATE
   TUBULE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -58,12 +58,8 @@ void check_writable_directory(const std::filesystem::path& dir) {
 }
 
 Bounds scene_bounds(const Model& model, const Scene& scene, float pad) {
-  Bounds b{Vec3(1e30f), Vec3(-1e30f)};
-  for (double t : {0.0, 0.5 * scene.scene.duration_s, scene.scene.duration_s}) {
-    Frame f = evaluate(model, t);
-    for (std::size_t k = 0; k < f.size(); ++k) b.lo = glm::min(b.lo, f.position(k)), b.hi = glm::max(b.hi, f.position(k));
-  }
-  if (!b.empty()) b.lo -= Vec3(pad), b.hi += Vec3(pad);
+  Bounds b;
+  for (double t : {0.0, 0.5 * scene.scene.duration_s, scene.scene.duration_s}) extend(b, bounds_of(evaluate(model, t), pad));
   return b;
 }
 

@@ -130,7 +130,7 @@ MoleculeTemplate monomer_from_chain(const StructureChain& c, const glm::mat3& lo
 
 std::array<MoleculeTemplate, 2> builtin_tubulin() { return {builtin_monomer(false), builtin_monomer(true)}; }
 
-std::array<MoleculeTemplate, 2> tubulin_from_structure(const Structure& s, const TubulinSource& src) {
+TubulinAlignment align_tubulin(const Structure& s, const TubulinSource& src) {
   auto names = s.chain_names();
   auto missing = [&](const std::string& id, const char* which) {
     return InputError({s.path}, fmt::format("{}chain '{}' for {} is not in this file; its chains are: {}",
@@ -155,10 +155,18 @@ std::array<MoleculeTemplate, 2> tubulin_from_structure(const Structure& s, const
   Quat over = axis_angle({0, 0, 1}, static_cast<float>(deg_to_rad(src.rotation_deg.z))) *
               axis_angle({0, 1, 0}, static_cast<float>(deg_to_rad(src.rotation_deg.y))) *
               axis_angle({1, 0, 0}, static_cast<float>(deg_to_rad(src.rotation_deg.x)));
-  glm::mat3 local_from_world = glm::mat3_cast(over) * glm::transpose(world_from_local);
+  return {glm::mat3_cast(over) * glm::transpose(world_from_local), ca, cb};
+}
+
+std::array<MoleculeTemplate, 2> tubulin_from_structure(const Structure& s, const TubulinSource& src) {
+  TubulinAlignment al = align_tubulin(s, src);
+  const StructureChain* a = s.find_chain(src.alpha_chain);
+  const StructureChain* b = s.find_chain(src.beta_chain);
   std::string file = std::filesystem::path(s.path).filename().string();
-  return {monomer_from_chain(*a, local_from_world, ca, fmt::format("alpha-tubulin ({} chain {})", file, a->name)),
-          monomer_from_chain(*b, local_from_world, cb, fmt::format("beta-tubulin ({} chain {})", file, b->name))};
+  return {monomer_from_chain(*a, al.local_from_world, al.alpha_centroid_nm,
+                             fmt::format("alpha-tubulin ({} chain {})", file, a->name)),
+          monomer_from_chain(*b, al.local_from_world, al.beta_centroid_nm,
+                             fmt::format("beta-tubulin ({} chain {})", file, b->name))};
 }
 
 std::array<MoleculeTemplate, 2> load_tubulin(const TubulinSource& source) {

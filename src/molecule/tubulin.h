@@ -34,6 +34,13 @@ struct TubulinSource {
 // Built-in alpha (index 0) and beta (index 1) tubulin, all four levels of detail.
 std::array<MoleculeTemplate, 2> builtin_tubulin();
 
+// The automatic alignment: local = local_from_world * (p - centroid) for each monomer's atoms.
+struct TubulinAlignment {
+  glm::mat3 local_from_world{1.0f};  // includes the override rotation
+  Vec3 alpha_centroid_nm{0.0f}, beta_centroid_nm{0.0f};
+};
+TubulinAlignment align_tubulin(const Structure& s, const TubulinSource& source);
+
 // Alpha and beta from a structure. Throws InputError if a chain id is not in the file.
 std::array<MoleculeTemplate, 2> tubulin_from_structure(const Structure& s, const TubulinSource& source);
 

@@ -5,6 +5,19 @@
 
 namespace tubule {
 
+Bounds bounds_of(const Frame& f, float pad) {
+  Bounds b;
+  for (std::size_t k = 0; k < f.size(); ++k) b.lo = glm::min(b.lo, f.position(k)), b.hi = glm::max(b.hi, f.position(k));
+  if (!b.empty()) b.lo -= Vec3(pad), b.hi += Vec3(pad);
+  return b;
+}
+
+void extend(Bounds& b, const Bounds& o) {
+  if (o.empty()) return;
+  b.lo = glm::min(b.lo, o.lo);
+  b.hi = glm::max(b.hi, o.hi);
+}
+
 Camera look_at(Vec3 position, Vec3 target, Vec3 up, float fov_y_rad, float focus_nm, float aperture_nm) {
   Camera c;
   c.position = position;

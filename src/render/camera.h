@@ -3,15 +3,20 @@
 // aperture, interpolated by cubic Hermite splines with Catmull-Rom tangents (smooth in time).
 #pragma once
 
+#include "anim/frame.h"
 #include "core/math.h"
 #include "scene/render_params.h"
 
 namespace tubule {
 
 struct Bounds {
-  Vec3 lo{0.0f}, hi{0.0f};  // nm
+  Vec3 lo{1e30f}, hi{-1e30f};  // nm; empty by default
   bool empty() const { return hi.x < lo.x; }
 };
+
+// Bounds of the instance positions of a frame, padded by `pad_nm` (a molecule's radius).
+Bounds bounds_of(const Frame& f, float pad_nm);
+void extend(Bounds& b, const Bounds& other);
 
 struct Camera {
   Vec3 position{0.0f, -100.0f, 0.0f};  // nm

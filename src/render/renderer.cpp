@@ -359,6 +359,7 @@ void Renderer::Impl::set_frame(const Frame& f, const Camera& camera, const Rende
   std::vector<Group*> rebuild;
   std::vector<const Members*> rebuild_members;
   for (auto& [m, lod] : flat) {
+    stats.by_lod[static_cast<int>(lod)] += m->k.size();
     std::uint64_t h = mix_hash(static_cast<std::uint64_t>(lod), m->k.size());
     for (std::uint32_t k : m->k) {
       h = mix_hash(h, k);
@@ -470,6 +471,7 @@ void Renderer::Impl::set_frame(const Frame& f, const Camera& camera, const Rende
       continue;
     }
     Lod lod = choose_lod(projected_px(depth(p), r), s.lod);
+    ++stats.by_lod[static_cast<int>(lod)];
     if (lod == Lod::Atoms || lod == Lod::Residues) {
       float m0[12], m1[12];
       Vec3 half = motion ? 0.5f * s.shutter_s * Vec3(f.vx[k], f.vy[k], f.vz[k]) : Vec3(0.0f);

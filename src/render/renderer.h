@@ -19,6 +19,7 @@
 #include "render/selection.h"
 #include "scene/scene.h"
 
+#include <array>
 #include <memory>
 
 namespace tubule {
@@ -56,6 +57,7 @@ struct RenderStats {
   std::size_t groups = 0, groups_rebuilt = 0, group_spheres = 0;
   std::size_t tube_segments = 0;
   std::size_t culled = 0;
+  std::array<std::size_t, kLodCount> by_lod{};  // molecules drawn at each level (not those in tubes)
   double build_s = 0.0;
 };
 

@@ -1,0 +1,459 @@
+// The renderer: golden images with tolerance, thread-count independence, progressive accumulation,
+// multi-scale colours where the model puts alpha / GTP-beta / GDP-beta, levels of detail (atoms for
+// 1TUB close up, tubes far away), group caching, camera paths, selections, and the CLI's errors.
+#include "core/error.h"
+#include "core/parallel.h"
+#include "model/model.h"
+#include "molecule/tubulin.h"
+#include "render/library.h"
+#include "render/renderer.h"
+#include "scene/scene_io.h"
+#include "test_paths.h"
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace tubule {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A hand-made 13_3 microtubule along +z: rows of alpha/beta dimers in the monomer frame of
+// docs/architecture.md (x radial, z towards the plus end). The last `cap_rows` rows are in the cap,
+// beta within `gtp_rows` of the tip holds GTP, the rest GDP. Numbers: SCIENCE.md (R = 10.9 nm,
+// 4.05 nm monomer repeat, 0.937 nm rise per protofilament).
+Frame synthetic_microtubule(int rows, int gtp_rows, int cap_rows = 2, int mt = 0, Vec3 offset = Vec3(0.0f)) {
+  Frame f;
+  f.resize(static_cast<std::size_t>(rows) * 13 * 2);
+  std::size_t k = 0;
+  for (int p = 0; p < 13; ++p) {
+    float phi = static_cast<float>(2.0 * kPi * p / 13.0);
+    Vec3 x(std::cos(phi), std::sin(phi), 0.0f), z(0, 0, 1), y = glm::cross(z, x);
+    Quat q = glm::quat_cast(glm::mat3(x, y, z));
+    for (int r = 0; r < rows; ++r)
+      for (int s = 0; s < 2; ++s, ++k) {
+        Vec3 pos = offset + 10.9f * x + Vec3(0, 0, 8.1f * static_cast<float>(r) + 4.05f * static_cast<float>(s) + 0.937f * static_cast<float>(p));
+        f.set_transform(k, {pos, q});
+        f.template_id[k] = static_cast<std::uint16_t>(s);
+        f.subunit[k] = s == 0 ? Subunit::Alpha : Subunit::Beta;
+        f.nucleotide[k] = s == 0 ? Nucleotide::None : (r >= rows - gtp_rows ? Nucleotide::Gtp : Nucleotide::Gdp);
+        f.phase[k] = r >= rows - cap_rows ? Phase::Cap : Phase::Assembled;
+        f.mt[k] = mt;
+        f.pf[k] = p;
+        f.row[k] = r;
+      }
+  }
+  return f;
+}
+
+MoleculeLibrary tubulin_library() {
+  auto t = builtin_tubulin();
+  return {{t[0], t[1]}};
+}
+
+RenderSettings small_settings(int w = 160, int h = 90, int spp = 4) {
+  RenderSettings s;
+  s.width = w;
+  s.height = h;
+  s.spp = spp;
+  return s;
+}
+
+Camera side_view(float distance = 90.0f, float z = 80.0f) {
+  return look_at({distance, -20.0f, z}, {0.0f, 0.0f, z}, {0, 0, 1}, static_cast<float>(deg_to_rad(60.0)), 0.0f, 0.0f);
+}
+
+// Golden images live in tests/golden; TUBULE_UPDATE_GOLDEN=1 rewrites them (look at them first).
+void expect_matches_golden(const RgbImage& img, const std::string& name) {
+  fs::path path = test::source_dir() / "tests" / "golden" / name;
+  if (std::getenv("TUBULE_UPDATE_GOLDEN") || !fs::exists(path)) {
+    write_png(path, img);
+    if (!std::getenv("TUBULE_UPDATE_GOLDEN")) ADD_FAILURE() << "golden image " << path << " was missing; written now";
+    return;
+  }
+  RgbImage golden = read_png(path);
+  ASSERT_EQ(golden.width, img.width);
+  ASSERT_EQ(golden.height, img.height);
+  double sum = 0.0;
+  std::size_t big = 0;
+  for (std::size_t i = 0; i < img.rgb.size(); ++i) {
+    int d = std::abs(static_cast<int>(img.rgb[i]) - static_cast<int>(golden.rgb[i]));
+    sum += d;
+    big += d > 40 ? 1 : 0;
+  }
+  double mean = sum / static_cast<double>(img.rgb.size());
+  EXPECT_LT(mean, 2.0) << name << ": mean channel difference " << mean;
+  EXPECT_LT(static_cast<double>(big) / static_cast<double>(img.rgb.size()), 0.01) << name << ": " << big << " channels differ by > 40";
+  if (::testing::Test::HasFailure()) write_png(fs::temp_directory_path() / ("actual-" + name), img);
+}
+
+double coverage(const RgbImage& img, Vec3 background_linear) {
+  (void)background_linear;
+  std::size_t lit = 0;
+  for (std::size_t i = 0; i < img.rgb.size(); i += 3)
+    if (img.rgb[i] + img.rgb[i + 1] + img.rgb[i + 2] > 120) ++lit;
+  return static_cast<double>(lit) / static_cast<double>(img.rgb.size() / 3);
+}
+
+RgbImage render_scene_file(const std::string& name, double t, int w, int h, int spp) {
+  Scene scene = read_scene_file(test::scenes_dir() / name).scene;
+  Model model = build_model(scene);
+  Renderer r(build_library(scene));
+  Frame f = evaluate(model, t, {.velocities = true});
+  Bounds b;
+  for (double u : {0.0, 0.5 * scene.scene.duration_s, scene.scene.duration_s}) extend(b, bounds_of(evaluate(model, u), 3.0f));
+  RenderSettings s = render_settings_at(scene, t, scene.frame_count() / 2);
+  s.width = w, s.height = h, s.spp = spp;
+  return r.render(f, camera_at(scene.camera, t, b, scene.render.depth_of_field), s);
+}
+
+TEST(RenderGolden, SpherePillarScene) {
+  expect_matches_golden(render_scene_file("sphere-pillar.toml", 2.0, 160, 90, 4), "sphere-pillar-160x90.png");
+}
+
+TEST(RenderGolden, MicrotubuleCloseUp) {
+  Renderer r(tubulin_library());
+  Frame f = synthetic_microtubule(20, 6);
+  expect_matches_golden(r.render(f, side_view(45.0f, 113.0f), small_settings()), "microtubule-close-160x90.png");
+}
+
+void append(Frame& a, const Frame& b) {
+  std::size_t n0 = a.size();
+  a.resize(n0 + b.size());
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    a.set_transform(n0 + k, b.transform(k));
+    a.template_id[n0 + k] = b.template_id[k];
+    a.subunit[n0 + k] = b.subunit[k];
+    a.nucleotide[n0 + k] = b.nucleotide[k];
+    a.phase[n0 + k] = b.phase[k];
+    a.mt[n0 + k] = b.mt[k];
+    a.pf[n0 + k] = b.pf[k];
+    a.row[n0 + k] = b.row[k];
+  }
+}
+
+TEST(RenderGolden, MicrotubulesFromAfar) {
+  // Three 4 um microtubules: assembled stretches become tubes, one tone per microtubule.
+  Frame all;
+  for (int m = 0; m < 3; ++m) append(all, synthetic_microtubule(500, 30, 2, m, Vec3(0.0f, 300.0f * static_cast<float>(m - 1), 0.0f)));
+  Renderer r(tubulin_library());
+  Camera cam = look_at({2600.0f, -1200.0f, 2400.0f}, {0.0f, 0.0f, 2000.0f}, {0, 0, 1}, 0.6f, 0.0f, 0.0f);
+  RenderSettings s = small_settings();
+  RgbImage img = r.render(all, cam, s);
+  EXPECT_GT(r.stats().tube_segments, 100u);
+  EXPECT_EQ(r.stats().instanced, 0u);
+  EXPECT_GT(coverage(img, s.background), 0.01);
+  expect_matches_golden(img, "microtubules-far-160x90.png");
+}
+
+TEST(Render, SameImageForOneAndTwoThreads) {
+  Frame f = synthetic_microtubule(20, 6);
+  f.vx.assign(f.size(), 200.0f);  // motion blur on
+  f.vy.assign(f.size(), 0.0f);
+  f.vz.assign(f.size(), 0.0f);
+  Camera cam = side_view();
+  cam.aperture_nm = 2.0f;  // depth of field on
+  RenderSettings s = small_settings(160, 90, 3);
+  s.shutter_s = 0.01f;
+  s.highlight = parse_selection("GTP beta");
+  RgbImage one, two;
+  {
+    ThreadLimit limit(1);
+    Renderer r(tubulin_library());
+    one = r.render(f, cam, s);
+  }
+  {
+    ThreadLimit limit(2);
+    Renderer r(tubulin_library());
+    two = r.render(f, cam, s);
+  }
+  EXPECT_EQ(one.rgb, two.rgb);
+}
+
+TEST(Render, ProgressiveAccumulationEqualsOneRender) {
+  Frame f = synthetic_microtubule(12, 4);
+  Camera cam = side_view(70.0f, 50.0f);
+  RenderSettings s = small_settings(96, 54, 3);
+  Renderer r(tubulin_library());
+  RgbImage full = r.render(f, cam, s);
+  ProgressiveRender prog(r, s.width, s.height, 2);
+  RgbImage first = prog.step(s);  // 1 sample at half resolution, enlarged
+  EXPECT_EQ(first.width, s.width);
+  RgbImage img;
+  for (int i = 0; i < 3; ++i) img = prog.step(s);
+  EXPECT_EQ(img.rgb, full.rgb);
+}
+
+// Hue in degrees of an sRGB pixel, -1 when too grey or dark to tell.
+float hue_of(const std::uint8_t* p) {
+  float r = p[0] / 255.0f, g = p[1] / 255.0f, b = p[2] / 255.0f;
+  float mx = std::max({r, g, b}), mn = std::min({r, g, b}), d = mx - mn;
+  if (mx < 0.12f || d < 0.08f) return -1.0f;
+  float h = mx == r ? std::fmod((g - b) / d + 6.0f, 6.0f) : mx == g ? (b - r) / d + 2.0f : (r - g) / d + 4.0f;
+  return 60.0f * h;
+}
+
+TEST(Render, CloseUpColoursFollowTheModel) {
+  // Pink alpha, yellow GTP-beta, blue GDP-beta: count pixels by hue inside each class's projected mask.
+  Frame f = synthetic_microtubule(20, 6);
+  Renderer r(tubulin_library());
+  RenderSettings s = small_settings(320, 180, 4);
+  RgbImage img = r.render(f, side_view(45.0f, 113.0f), s);
+  std::array<int, 3> in_mask{}, right_hue{};
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) {
+      std::int64_t k = r.pick(x, y, s.width, s.height);
+      if (k < 0) continue;
+      int c = f.subunit[k] == Subunit::Alpha ? 0 : f.nucleotide[k] == Nucleotide::Gtp ? 1 : 2;
+      float h = hue_of(&img.rgb[(static_cast<std::size_t>(y) * s.width + x) * 3]);
+      bool ok = c == 0 ? (h >= 290.0f || (h >= 0.0f && h < 15.0f)) : c == 1 ? (h >= 30.0f && h < 75.0f) : (h >= 190.0f && h < 250.0f);
+      ++in_mask[c];
+      right_hue[c] += ok ? 1 : 0;
+    }
+  const char* names[] = {"alpha (pink)", "GTP-beta (yellow)", "GDP-beta (blue)"};
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_GT(in_mask[c], 300) << names[c];
+    EXPECT_GT(static_cast<double>(right_hue[c]) / std::max(1, in_mask[c]), 0.85) << names[c] << ": " << right_hue[c] << " of " << in_mask[c];
+  }
+}
+
+TEST(Render, BuiltInTubulinCloseUpUsesAtoms) {
+  Frame f = synthetic_microtubule(1, 1, 1);
+  Renderer r(tubulin_library());
+  Camera cam = look_at({30.0f, 0.0f, 4.0f}, {10.9f, 0.0f, 4.0f}, {0, 0, 1}, 0.35f, 0.0f, 0.0f);
+  RgbImage img = r.render(f, cam, small_settings());
+  EXPECT_GT(r.stats().by_lod[static_cast<int>(Lod::Atoms)], 0u);
+  EXPECT_GT(coverage(img, {}), 0.2);
+}
+
+TEST(Render, Structure1tubRendersAtAtomLevel) {
+  const char* env = std::getenv("TUBULE_DATA_DIR");
+  fs::path pdb = fs::path(env && *env ? env : "../shared/data") / "1tub.pdb";
+  if (!fs::exists(pdb)) GTEST_SKIP() << "1tub.pdb not found at " << pdb << " (set TUBULE_DATA_DIR)";
+  Scene scene;
+  scene.molecule.structure = pdb.string();
+  MoleculeLibrary lib = build_library(scene);
+  ASSERT_EQ(lib.templates.size(), 2u);
+  EXPECT_EQ(lib.templates[0].at(Lod::Atoms).size() + lib.templates[1].at(Lod::Atoms).size(), 6789u);
+  Frame f = synthetic_microtubule(1, 1, 1);
+  Renderer r(std::move(lib));
+  Camera cam = look_at({34.0f, 0.0f, 4.0f}, {10.9f, 0.0f, 4.0f}, {0, 0, 1}, 0.35f, 0.0f, 0.0f);
+  RgbImage img = r.render(f, cam, small_settings());
+  EXPECT_GT(r.stats().by_lod[static_cast<int>(Lod::Atoms)], 0u);
+
+  EXPECT_GT(coverage(img, {}), 0.2);
+  expect_matches_golden(img, "1tub-dimer-160x90.png");
+}
+
+TEST(Render, ChainsNotInTheStructureAreAClearError) {
+  const char* env = std::getenv("TUBULE_DATA_DIR");
+  fs::path pdb = fs::path(env && *env ? env : "../shared/data") / "1tub.pdb";
+  if (!fs::exists(pdb)) GTEST_SKIP() << "1tub.pdb not found at " << pdb << " (set TUBULE_DATA_DIR)";
+  Scene scene;
+  scene.source = "mt.toml";
+  scene.molecule.structure = pdb.string();
+  scene.molecule.beta_chain = "Z";
+  try {
+    build_library(scene);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    std::string m = e.what();
+    EXPECT_NE(m.find("chain 'Z' for beta-tubulin is not in this file; its chains are: A, B"), std::string::npos) << m;
+    EXPECT_NE(m.find("mt.toml"), std::string::npos) << m;
+  }
+}
+
+TEST(Render, AssembledGroupsAreCachedAndRebuiltOnlyWhenChanged) {
+  Frame f = synthetic_microtubule(200, 10);
+  Renderer r(tubulin_library());
+  Camera cam = look_at({300.0f, 0.0f, 800.0f}, {0.0f, 0.0f, 800.0f}, {0, 0, 1}, 1.2f, 0.0f, 0.0f);
+  RenderSettings s = small_settings(320, 180, 1);
+  r.set_frame(f, cam, s);
+  ASSERT_GT(r.stats().groups, 2u);
+  EXPECT_EQ(r.stats().groups_rebuilt, r.stats().groups);
+  r.set_frame(f, cam, s);
+  EXPECT_EQ(r.stats().groups_rebuilt, 0u);
+  f.px[200] += 1.0f;  // one assembled monomer moves: only its group is rebuilt
+  r.set_frame(f, cam, s);
+  EXPECT_EQ(r.stats().groups_rebuilt, 1u);
+}
+
+TEST(Camera, PathPassesThroughItsKeysSmoothly) {
+  CameraParams p;
+  for (int i = 0; i < 3; ++i) {
+    CameraKey k;
+    k.t_s = 2.0 * i;
+    k.position_x_nm = 100.0 * i;
+    k.position_y_nm = -200.0;
+    k.fov_deg = 30.0 + 10.0 * i;
+    p.key.push_back(k);
+  }
+  Camera c = camera_at(p, 2.0, {});
+  EXPECT_NEAR(c.position.x, 100.0f, 1e-3f);
+  EXPECT_NEAR(rad_to_deg(c.fov_y_rad), 40.0, 1e-3);
+  // Velocity is continuous at a key: equal one-sided differences.
+  float before = camera_at(p, 2.0, {}).position.x - camera_at(p, 1.99, {}).position.x;
+  float after = camera_at(p, 2.01, {}).position.x - camera_at(p, 2.0, {}).position.x;
+  EXPECT_NEAR(before, after, 1e-3f);
+  EXPECT_NEAR(camera_at(p, 10.0, {}).position.x, 200.0f, 1e-3f);  // holds the last key
+}
+
+TEST(Camera, DefaultFramesTheScene) {
+  Bounds b{{-50, -50, -50}, {50, 50, 50}};
+  CameraParams p;
+  Camera c = camera_at(p, 0.0, b);
+  // The bounding sphere fits in the vertical field of view.
+  float d = glm::length(c.position);
+  float r = glm::length(Vec3(50.0f)) ;
+  EXPECT_NEAR(std::asin(r / d), 0.5f * c.fov_y_rad, 1e-3f);
+  EXPECT_GT(glm::dot(c.forward, -glm::normalize(c.position)), 0.9999f);
+}
+
+TEST(Selection, ParsesWordsAndRejectsUnknownOnes) {
+  Frame f = synthetic_microtubule(3, 1, 0);
+  Selection gtp = parse_selection("GTP beta");
+  Selection seam = parse_selection("seam");
+  Selection pf3 = parse_selection("protofilament 3");
+  int n_gtp = 0, n_seam = 0, n_pf3 = 0;
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    n_gtp += gtp.matches(f, k, 13);
+    n_seam += seam.matches(f, k, 13);
+    n_pf3 += pf3.matches(f, k, 13);
+  }
+  EXPECT_EQ(n_gtp, 13);
+  EXPECT_EQ(n_seam, 2 * 3 * 2);
+  EXPECT_EQ(n_pf3, 3 * 2);
+  EXPECT_FALSE(parse_selection("").active);
+  EXPECT_THROW(parse_selection("gtpp beta"), InputError);
+  EXPECT_THROW(parse_selection("protofilament x"), InputError);
+}
+
+TEST(Png, RoundTrip) {
+  RgbImage img;
+  img.width = 7;
+  img.height = 3;
+  for (int i = 0; i < 7 * 3 * 3; ++i) img.rgb.push_back(static_cast<std::uint8_t>(i * 11));
+  fs::path p = fs::temp_directory_path() / "tubule_png_roundtrip.png";
+  write_png(p, img);
+  RgbImage back = read_png(p);
+  EXPECT_EQ(back.width, 7);
+  EXPECT_EQ(back.rgb, img.rgb);
+  fs::remove(p);
+}
+
+// --- The command line ---------------------------------------------------------------------------
+
+struct RunResult {
+  int status = -1;
+  std::string output;
+};
+
+RunResult run(const std::string& args, const std::string& env = "") {
+  std::string cmd = env + " " + test::tubule_binary() + " " + args + " 2>&1";
+  RunResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  int status = pclose(p);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+fs::path temp_dir(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("tubule_render_test_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+fs::path write_scene(const fs::path& dir, const std::string& extra) {
+  fs::create_directories(dir);
+  std::ifstream in(test::scenes_dir() / "sphere-pillar.toml");
+  std::stringstream ss;
+  ss << in.rdbuf() << "\n" << extra;
+  fs::path p = dir / "scene.toml";
+  std::ofstream(p) << ss.str();
+  return p;
+}
+
+TEST(RenderCli, WritesFramesAndKeepsThoseAlreadyWritten) {
+  fs::path d = temp_dir("frames");
+  RunResult r = run("render " + (test::scenes_dir() / "sphere-pillar.toml").string() + " -o " + d.string() +
+                    " --frames 3:4 --size 64x36 --spp 1");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(d / "frame_00003.png"));
+  EXPECT_TRUE(fs::exists(d / "frame_00004.png"));
+  EXPECT_NE(r.output.find("frame 2/2"), std::string::npos) << r.output;
+  auto before = fs::last_write_time(d / "frame_00003.png");
+  RunResult again = run("render " + (test::scenes_dir() / "sphere-pillar.toml").string() + " -o " + d.string() +
+                        " --frames 3:4 --size 64x36 --spp 1");
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("2 already there"), std::string::npos) << again.output;
+  EXPECT_EQ(fs::last_write_time(d / "frame_00003.png"), before);
+  fs::remove_all(d);
+}
+
+TEST(RenderCli, DefaultSceneNeedsNoInput) {
+  fs::path d = temp_dir("default");
+  RunResult r = run("render -o " + d.string() + " --frames 0:0 --size 48x28 --spp 1");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(d / "frame_00000.png"));
+  fs::remove_all(d);
+}
+
+TEST(RenderCli, VideoThroughFfmpeg) {
+  fs::path d = temp_dir("video");
+  RunResult r = run("render " + (test::scenes_dir() / "sphere-pillar.toml").string() + " -o " + d.string() +
+                    " --frames 0:5 --size 64x36 --spp 1 --video " + (d / "v.mp4").string());
+  if (r.output.find("ffmpeg was not found") != std::string::npos) GTEST_SKIP() << "no ffmpeg here";
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_GT(fs::file_size(d / "v.mp4"), 500u);
+  fs::remove_all(d);
+}
+
+TEST(RenderCli, BadInputGivesClearErrors) {
+  fs::path d = temp_dir("bad");
+  fs::create_directories(d);
+  std::string sphere = (test::scenes_dir() / "sphere-pillar.toml").string();
+  // Odd video size.
+  RunResult odd = run("render " + sphere + " -o " + (d / "o").string() + " --size 65x36 --video " + (d / "v.mp4").string());
+  EXPECT_EQ(odd.status, 1);
+  EXPECT_NE(odd.output.find("odd"), std::string::npos) << odd.output;
+  // ffmpeg missing.
+  RunResult noff = run("render " + sphere + " -o " + (d / "o").string() + " --size 64x36 --video " + (d / "v.mp4").string(),
+                       "env PATH=/nonexistent TUBULE_FFMPEG=");
+  EXPECT_EQ(noff.status, 1);
+  EXPECT_NE(noff.output.find("ffmpeg was not found"), std::string::npos) << noff.output;
+  // An output directory that cannot be made (a file is in the way).
+  std::ofstream(d / "file") << "x";
+  RunResult unw = run("render " + sphere + " -o " + (d / "file" / "sub").string() + " --size 64x36");
+  EXPECT_EQ(unw.status, 1);
+  EXPECT_NE(unw.output.find("output directory"), std::string::npos) << unw.output;
+  // Missing structure file (chains not in a file: ChainsNotInTheStructureAreAClearError).
+  fs::path mt = write_scene(d / "mt", "[molecule]\nstructure = \"no-such-file.pdb\"\n");
+  RunResult nofile = run("render " + mt.string() + " -o " + (d / "o").string() + " --size 64x36");
+  EXPECT_EQ(nofile.status, 1);
+  EXPECT_NE(nofile.output.find("scene.toml:"), std::string::npos) << nofile.output;  // file:line:col
+  EXPECT_NE(nofile.output.find("'molecule.structure' = \"no-such-file.pdb\": file not found"), std::string::npos)
+      << nofile.output;
+  // A bad highlight selection names the key.
+  fs::path hl = write_scene(d / "hl", "[render]\nhighlight = \"gtpp\"\n");
+  RunResult bad_hl = run("render " + hl.string() + " -o " + (d / "o").string() + " --size 64x36");
+  EXPECT_EQ(bad_hl.status, 1);
+  EXPECT_NE(bad_hl.output.find("render.highlight"), std::string::npos) << bad_hl.output;
+  EXPECT_FALSE(fs::exists(d / "o" / "frame_00000.png"));
+  fs::remove_all(d);
+}
+
+}  // namespace
+}  // namespace tubule
