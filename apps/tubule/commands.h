@@ -22,6 +22,7 @@ void add_fit_command(CLI::App& app, GlobalOptions& global);
 void add_info_command(CLI::App& app, GlobalOptions& global);
 void add_render_command(CLI::App& app, GlobalOptions& global);
 void add_fibers_command(CLI::App& app, GlobalOptions& global);
+void add_view_command(CLI::App& app, GlobalOptions& global);
 
 
 }  // namespace tubule::cli

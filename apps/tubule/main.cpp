@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   tubule::cli::add_info_command(app, global);
   tubule::cli::add_render_command(app, global);
   tubule::cli::add_fibers_command(app, global);
+  tubule::cli::add_view_command(app, global);
 
   std::unique_ptr<tubule::ThreadLimit> limit;
   app.parse_complete_callback([&] { limit = std::make_unique<tubule::ThreadLimit>(global.threads); });
