@@ -37,3 +37,4 @@ foreach(client blender_glb pymol_structures)
   add_test(NAME clients.${client} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/clients/${client}.sh $<TARGET_FILE:tubule> ${PROJECT_SOURCE_DIR})
   set_tests_properties(clients.${client} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 endforeach()
+add_subdirectory(viewer)  # tubule view: headless unit tests and the Xvfb GUI test
