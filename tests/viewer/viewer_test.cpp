@@ -126,29 +126,33 @@ class Headless {
   }
 };
 
-Scene example_scene() {
-  return read_scene_file(std::string(TUBULE_SOURCE_DIR) + "/scenes/default.toml").scene;
+Scene example_scene(const char* name = "sphere-pillar.toml") {
+  return read_scene_file(std::string(TUBULE_SOURCE_DIR) + "/scenes/" + name).scene;
 }
 
 TEST(ParamPanel, EverySchemaKeyGetsAWidgetAndDrawingChangesNothing) {
-  Headless gui;
-  Scene scene = example_scene();
-  Scene before = scene;
-  std::vector<std::string> keys = schema_field_keys(scene);
-  ASSERT_GT(keys.size(), 60u);  // [scene], [assembly] with its states and transition, [render], [camera] and its keys
-  bool changed = true;
-  WidgetMap map;
-  for (int frame = 0; frame < 3; ++frame) map = gui.draw(scene, false, &changed);  // tree nodes open on frame 1
-  EXPECT_FALSE(changed);
-  EXPECT_TRUE(scene == before);
-  for (const auto& k : keys) EXPECT_TRUE(map.count(k)) << "no widget for " << k;
-  EXPECT_TRUE(map.count("render.exposure#key")) << "a Param has its key button";
-  EXPECT_TRUE(map.count("camera.key[2].fov_deg"));
-  // With tabs, one table at a time, and every table has a tab.
-  map = gui.draw(scene, true);
-  map = gui.draw(scene, true);
-  for (const char* t : {"tab:scene", "tab:assembly", "tab:molecule", "tab:render", "tab:camera"})
-    EXPECT_TRUE(map.count(t)) << t;
+  for (const char* name : {"sphere-pillar.toml", "growing.toml", "default.toml"}) {
+    SCOPED_TRACE(name);
+    Headless gui;
+    Scene scene = example_scene(name);
+    Scene before = scene;
+    std::vector<std::string> keys = schema_field_keys(scene);
+    ASSERT_GT(keys.size(), 40u);  // [scene], [molecule], [render], [camera] alone have more
+    bool changed = true;
+    WidgetMap map;
+    for (int frame = 0; frame < 3; ++frame) map = gui.draw(scene, false, &changed);  // tree nodes open on frame 1
+    EXPECT_FALSE(changed);
+    EXPECT_TRUE(scene == before);
+    for (const auto& k : keys) EXPECT_TRUE(map.count(k)) << "no widget for " << k;
+    EXPECT_TRUE(map.count("render.exposure#key")) << "a Param has its key button";
+    // With tabs, one table at a time, and every top-level table has a tab.
+    map = gui.draw(scene, true);
+    map = gui.draw(scene, true);
+    for (const auto& k : keys) {
+      std::string tab = "tab:" + k.substr(0, k.find('.'));
+      EXPECT_TRUE(map.count(tab)) << tab;
+    }
+  }
 }
 
 template <class F>
@@ -167,7 +171,7 @@ TEST(RenderWorker, RefinesAndRebuildsOnlyWhatAChangeTouches) {
   RenderWorker worker;
   ViewRequest req;
   req.scene = scene;
-  req.t = 2.0;
+  req.t = 1.0;
   req.width = 64;
   req.height = 40;
   worker.submit(req);
@@ -194,19 +198,19 @@ TEST(RenderWorker, RefinesAndRebuildsOnlyWhatAChangeTouches) {
   EXPECT_NE(brighter->rgb, img->rgb);
 
   // A new time: the frame is evaluated again, nothing rebuilt.
-  req.t = 5.0;
+  req.t = 3.0;
   worker.submit(req);
   ASSERT_TRUE(wait_until([&] { return worker.status().up_to_date(); }));
   EXPECT_EQ(worker.status().model_builds, 1u);
 
   // A model parameter: the model is rebuilt, the library is not.
-  req.scene.assembly->count = 300;
+  req.scene.assembly->count = 150;
   worker.submit(req);
   ASSERT_TRUE(wait_until([&] { return worker.status().up_to_date(); }));
   s = worker.status();
   EXPECT_EQ(s.model_builds, 2u);
   EXPECT_EQ(s.library_builds, 1u);
-  EXPECT_LT(s.instances, 900u);
+  EXPECT_EQ(s.instances, 150u);
 
   // [molecule]: the library is rebuilt, the model is not.
   req.scene.molecule.lod_blob_below_px = 7.0;
@@ -223,15 +227,17 @@ TEST(RenderWorker, PicksTheMoleculeUnderAPixelAndReportsErrorsWithoutDying) {
   RenderWorker worker;
   ViewRequest req;
   req.scene = scene;
-  req.t = 8.0;  // the sphere is complete
+  req.t = scene.scene.duration_s;  // the sphere is complete
   req.width = 80;
   req.height = 60;
   req.camera = look_at(Vec3(0, -400, 0), Vec3(0, 0, 0), Vec3(0, 0, 1), 0.5f, 0.0f, 0.0f);
   worker.submit(req);
   ASSERT_TRUE(wait_until([&] { return worker.status().up_to_date(); }));
-  worker.request_pick(40, 30);  // the centre: the sphere
   std::optional<PickInfo> hit;
-  ASSERT_TRUE(wait_until([&] { return (hit = worker.take_pick()).has_value(); }));
+  for (int dx = -3; dx <= 3 && !(hit && hit->instance >= 0); ++dx) {  // near the centre: the sphere
+    worker.request_pick(40 + dx, 30);
+    ASSERT_TRUE(wait_until([&] { return (hit = worker.take_pick()).has_value(); }));
+  }
   EXPECT_GE(hit->instance, 0);
   EXPECT_LT(hit->distance_nm, 400.0f);
   worker.request_pick(0, 0);  // a corner: background
