@@ -13,9 +13,9 @@ mkdir -p out
 start=$(date +%s)
 # Frames are re-rendered every time (--overwrite) so the movie always shows the current build.
 "$tubule" render -o out/demo-frames --size "$size" --spp "$spp" --overwrite --video out/demo.mp4
-# The poster: one frame two thirds in, at a higher quality.
+# The poster: one frame of the growing phase (alpha pink, GTP-beta yellow, GDP-beta blue), higher quality.
 frames=$(ls out/demo-frames/frame_*.png | wc -l)
-poster=$(( frames * 2 / 3 ))
+poster=$(( frames * 2 / 5 ))
 "$tubule" -q render -o out/demo-poster --frames "$poster:$poster" --size 1280x720 --spp 16 --overwrite
 cp "out/demo-poster/$(printf 'frame_%05d.png' "$poster")" out/demo.png
 echo "demo: $(( $(date +%s) - start )) s; movie: $(pwd)/out/demo.mp4 ($frames frames, $size), poster: $(pwd)/out/demo.png"
