@@ -297,13 +297,13 @@ FiberNetwork build_fiber_network(const FiberNetworkParams& params, Compartment c
           ++refinements;
           std::size_t seg = 0;
           while (seg + 2 < cs.size() && cs[seg + 1] < bad) ++seg;
-          std::size_t lo = seg > 0 ? seg - 1 : 0, hi = std::min(seg + 1, pts.size() - 2);
-          std::vector<DVec3> refined(pts.begin(), pts.begin() + static_cast<std::ptrdiff_t>(lo));
-          for (std::size_t i = lo; i <= hi; ++i) {
+          std::size_t first = seg > 0 ? seg - 1 : 0, last = std::min(seg + 1, pts.size() - 2);
+          std::vector<DVec3> refined(pts.begin(), pts.begin() + static_cast<std::ptrdiff_t>(first));
+          for (std::size_t i = first; i <= last; ++i) {
             refined.push_back(pts[i]);
             refined.push_back(0.5 * (pts[i] + pts[i + 1]));
           }
-          refined.insert(refined.end(), pts.begin() + static_cast<std::ptrdiff_t>(hi + 1), pts.end());
+          refined.insert(refined.end(), pts.begin() + static_cast<std::ptrdiff_t>(last + 1), pts.end());
           pts = std::move(refined);
           continue;
         }
