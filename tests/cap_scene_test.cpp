@@ -108,23 +108,8 @@ TEST(CapScenes, LengthSourceErrorsNameTheKeyOrTheTraceLine) {
   EXPECT_NE(ok.warnings[0].message.find("the trace covers 0 to 1 s and the animation 0 to 2 s"), std::string::npos);
 }
 
-struct RunResult {
-  int status = -1;
-  std::string output;
-};
-
-RunResult run(const std::string& args) {
-  std::string cmd = test::tubule_binary() + " " + args + " 2>&1";
-  RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  int status = pclose(p);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using test::RunResult;
+RunResult run(const std::string& args) { return test::run_tubule(args); }
 
 TEST(CapScenes, SimulateThenFitFromTheCommandLine) {
   auto dir = std::filesystem::temp_directory_path();

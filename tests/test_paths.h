@@ -1,13 +1,36 @@
-// Paths the tests use: the source tree (for scenes/ and docs/) and the tubule binary.
+// What the tests share: paths of the source tree (scenes/, docs/) and of the tubule binary, and running
+// the binary as a user would (exit status and everything it printed).
 #pragma once
 
+#include <array>
+#include <cstdio>
 #include <filesystem>
 #include <string>
+#include <sys/wait.h>
 
 namespace tubule::test {
 
 inline std::filesystem::path source_dir() { return TUBULE_SOURCE_DIR; }
 inline std::filesystem::path scenes_dir() { return source_dir() / "scenes"; }
 inline std::string tubule_binary() { return TUBULE_BINARY; }
+
+struct RunResult {
+  int status = -1;     // exit status, -1 if the process did not exit normally
+  std::string output;  // stdout and stderr together
+};
+
+// Runs `tubule ARGS` through the shell.
+inline RunResult run_tubule(const std::string& args) {
+  std::string cmd = tubule_binary() + " " + args + " 2>&1";
+  RunResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  int status = pclose(p);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
 
 }  // namespace tubule::test
