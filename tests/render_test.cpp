@@ -352,23 +352,8 @@ TEST(Png, RoundTrip) {
 
 // --- The command line ---------------------------------------------------------------------------
 
-struct RunResult {
-  int status = -1;
-  std::string output;
-};
-
-RunResult run(const std::string& args, const std::string& env = "") {
-  std::string cmd = env + " " + test::tubule_binary() + " " + args + " 2>&1";
-  RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  int status = pclose(p);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using test::RunResult;
+RunResult run(const std::string& args, const std::string& env = "") { return test::run_tubule(args, env); }
 
 fs::path temp_dir(const std::string& name) {
   fs::path d = fs::temp_directory_path() / ("tubule_render_test_" + name);

@@ -19,9 +19,9 @@ struct RunResult {
   std::string output;  // stdout and stderr together
 };
 
-// Runs `tubule ARGS` through the shell.
-inline RunResult run_tubule(const std::string& args) {
-  std::string cmd = tubule_binary() + " " + args + " 2>&1";
+// Runs `ENV tubule ARGS` through the shell (env: optional variable assignments, e.g. "PATH=/nowhere").
+inline RunResult run_tubule(const std::string& args, const std::string& env = "") {
+  std::string cmd = env + " " + tubule_binary() + " " + args + " 2>&1";
   RunResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
