@@ -324,6 +324,105 @@ TEST(Cap, RestTransformsComputedOnDemandEqualThePrecomputedOnes) {
   EXPECT_FALSE(make_model(catastrophe_rescue(), {}, noisy, RestTransforms::ComputeWhereCheap).microtubules[0].rest_on_demand());
 }
 
+void expect_same_frames(const Frame& a, const Frame& b) {
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.px, b.px);
+  EXPECT_EQ(a.py, b.py);
+  EXPECT_EQ(a.pz, b.pz);
+  EXPECT_EQ(a.qw, b.qw);
+  EXPECT_EQ(a.qx, b.qx);
+  EXPECT_EQ(a.qy, b.qy);
+  EXPECT_EQ(a.qz, b.qz);
+  EXPECT_EQ(a.vx, b.vx);
+  EXPECT_EQ(a.vy, b.vy);
+  EXPECT_EQ(a.vz, b.vz);
+  EXPECT_EQ(a.template_id, b.template_id);
+  EXPECT_EQ(a.phase, b.phase);
+  EXPECT_EQ(a.nucleotide, b.nucleotide);
+  EXPECT_EQ(a.mt, b.mt);
+  EXPECT_EQ(a.pf, b.pf);
+  EXPECT_EQ(a.row, b.row);
+  EXPECT_EQ(a.subunit, b.subunit);
+}
+
+TEST(Cap, DeferredAssembledRowsMaterializeToTheWrittenFrame) {
+  // Deferred bulk rows, materialized piece by piece in any order and then in full, give the frame that
+  // writing them at once gives, bit for bit: kept and computed rest transforms, with fiber motion and
+  // velocities, growing and shrinking (the GTP cap reaches into the bulk rows).
+  FiberMotion motion;
+  motion.amplitude_nm = 20.0;
+  motion.key = 5;
+  CapModel kept = make_model(catastrophe_rescue(), {}, LatticeSpec{});  // lattice noise: rest kept
+  CapModel computed = make_model(catastrophe_rescue(), {}, quiet_spec(), RestTransforms::ComputeWhereCheap);
+  ASSERT_TRUE(computed.microtubules[0].rest_on_demand());
+  for (CapModel* m : {&kept, &computed}) {
+    m->microtubules[0].fiber.set_motion(motion);
+    for (double h : {0.0, 1.0 / 60.0})
+      for (double t : {0.5, 2.7, 4.1}) {
+        Frame eager, lazy;
+        if (h > 0.0) eager.resize(0, true), lazy.resize(0, true);
+        evaluate_cap(*m, t, eager, h);
+        evaluate_cap(*m, t, lazy, h, true);
+        ASSERT_EQ(lazy.deferred.size(), 1u);
+        const DeferredRun& run = lazy.deferred[0];
+        EXPECT_EQ(run.begin, 0u);
+        EXPECT_GT(run.count, 500u);
+        EXPECT_FALSE(lazy.complete());
+        // Positions without writing.
+        std::vector<Vec3> p(run.count);
+        run.source->positions(0, run.count, p.data());
+        for (std::size_t k = 0; k < run.count; k += 97) ASSERT_EQ(p[k], eager.position(k));
+        EXPECT_EQ(run.source->row_begin(run.source->rows()), run.count);
+        for (int r = 0; r < run.source->rows(); r += 7) {
+          std::size_t k = run.source->row_begin(r);
+          EXPECT_EQ(eager.row[k], r);
+          EXPECT_EQ(eager.row[k - (k > 0)], k > 0 ? r - 1 : r);
+        }
+        // Pieces: overlapping, unsorted, one instance, odd bounds.
+        std::size_t c = run.count;
+        std::vector<std::pair<std::size_t, std::size_t>> pieces = {{c / 2 + 1, c - 101}, {3, 4}, {c / 2 + 50, c}, {0, 2}};
+        lazy.materialize(pieces);
+        for (auto [b, e] : pieces)
+          for (std::size_t k = b; k < e; ++k) {
+            ASSERT_TRUE(run.is_written(k));
+            ASSERT_EQ(lazy.transform(k).position, eager.transform(k).position);
+            ASSERT_EQ(lazy.nucleotide[k], eager.nucleotide[k]);
+            ASSERT_EQ(lazy.row[k], eager.row[k]);
+          }
+        EXPECT_FALSE(run.is_written(2));
+        EXPECT_FALSE(lazy.complete());
+        lazy.materialize();
+        EXPECT_TRUE(lazy.complete());
+        EXPECT_TRUE(lazy.deferred.empty());
+        expect_same_frames(lazy, eager);
+      }
+  }
+}
+
+TEST(Cap, DeferredRunsKeyTheirContent) {
+  // The content key follows the fiber motion (which moves the bulk rows) and the piece, and is the same
+  // for the same model and motion at another time.
+  CapModel still = make_model(catastrophe_rescue());
+  Frame a, b;
+  evaluate_cap(still, 0.5, a, 0.0, true);
+  evaluate_cap(still, 2.7, b, 0.0, true);
+  const auto& ka = *a.deferred[0].source;
+  const auto& kb = *b.deferred[0].source;
+  EXPECT_EQ(ka.content_key(0, 500), kb.content_key(0, 500));
+  EXPECT_NE(ka.content_key(0, 500), ka.content_key(0, 501));
+  EXPECT_NE(ka.content_key(0, 500), ka.content_key(2, 500));
+  CapModel moving = make_model(catastrophe_rescue());
+  FiberMotion motion;
+  motion.amplitude_nm = 20.0;
+  moving.microtubules[0].fiber.set_motion(motion);
+  Frame c, d;
+  evaluate_cap(moving, 0.5, c, 0.0, true);
+  evaluate_cap(moving, 0.6, d, 0.0, true);
+  EXPECT_NE(c.deferred[0].source->content_key(0, 500), d.deferred[0].source->content_key(0, 500));
+  // Another build of the same scene is another key (a renderer's cache may outlive a model).
+  EXPECT_NE(make_model(catastrophe_rescue()).microtubules[0].serial, still.microtubules[0].serial);
+}
+
 TEST(Cap, EvaluationIsPureAndVelocitiesAreTheMotion) {
   CapModel model = make_model(catastrophe_rescue());
   Frame a = frame_at(model, 2.7), b = frame_at(model, 2.7);

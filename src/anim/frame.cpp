@@ -1,5 +1,10 @@
 #include "anim/frame.h"
 
+#include "core/error.h"
+#include "core/parallel.h"
+
+#include <algorithm>
+
 namespace tubule {
 
 std::string_view phase_name(Phase p) {
@@ -29,7 +34,12 @@ std::string_view subunit_name(Subunit s) {
   return "none";
 }
 
+void Frame::drop_deferred_beyond(std::size_t n) {
+  while (!deferred.empty() && deferred.back().begin + deferred.back().count > n) deferred.pop_back();
+}
+
 void Frame::resize(std::size_t n, bool with_velocity) {
+  drop_deferred_beyond(n);
   for (auto* v : {&px, &py, &pz, &qw, &qx, &qy, &qz}) v->resize(n, 0.0f);
   for (auto* v : {&vx, &vy, &vz}) v->resize(with_velocity ? n : 0, 0.0f);
   template_id.resize(n, 0);
@@ -42,6 +52,7 @@ void Frame::resize(std::size_t n, bool with_velocity) {
 }
 
 void Frame::resize_for_overwrite(std::size_t n, bool with_velocity) {
+  drop_deferred_beyond(n);
   for (auto* v : {&px, &py, &pz, &qw, &qx, &qy, &qz}) v->resize(n);
   for (auto* v : {&vx, &vy, &vz}) v->resize(with_velocity ? n : 0);
   template_id.resize(n);
@@ -64,7 +75,85 @@ void Frame::reserve(std::size_t n) {
   subunit.reserve(n);
 }
 
+bool Frame::complete() const {
+  for (const DeferredRun& r : deferred)
+    for (std::size_t w = 0; w < r.written.size(); ++w) {
+      std::size_t bits = std::min<std::size_t>(64, r.count - 64 * w);
+      if (r.written[w] != (bits == 64 ? ~0ull : (1ull << bits) - 1)) return false;
+    }
+  return true;
+}
+
+void Frame::materialize(std::span<const std::pair<std::size_t, std::size_t>> ranges) {
+  if (deferred.empty()) return;
+  // The unwritten pieces of the ranges, each within one run, marked written here (serially) and then
+  // written in parallel: disjoint, so no two threads write one instance.
+  struct Piece {
+    const DeferredRun* run;
+    std::size_t begin, end;
+  };
+  std::vector<std::pair<std::size_t, std::size_t>> sorted(ranges.begin(), ranges.end());
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<Piece> pieces;
+  auto r = deferred.begin();
+  for (auto [b, e] : sorted) {
+    e = std::min(e, size());
+    while (r != deferred.end() && r->begin + r->count <= b) ++r;
+    for (auto q = r; q != deferred.end() && q->begin < e; ++q) {
+      std::size_t k = std::max(b, q->begin), end = std::min(e, q->begin + q->count);
+      while (k < end) {
+        if (q->is_written(k)) {
+          ++k;
+          continue;
+        }
+        std::size_t start = k;
+        while (k < end && !q->is_written(k)) {
+          q->written[(k - q->begin) >> 6] |= 1ull << ((k - q->begin) & 63);
+          ++k;
+        }
+        pieces.push_back({&*q, start, k});
+      }
+    }
+  }
+  parallel_for(pieces.size(), 1, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const Piece& p = pieces[i];
+      p.run->source->write(p.begin - p.run->begin, p.end - p.begin, *this, p.begin);
+    }
+  });
+  if (complete()) deferred.clear();
+}
+
+void Frame::materialize() {
+  std::pair<std::size_t, std::size_t> all{0, size()};
+  materialize({&all, 1});
+}
+
+void for_each_position(const Frame& f, const std::function<void(std::size_t, std::span<const Vec3>)>& visit) {
+  constexpr std::size_t kBlock = 4096;
+  std::vector<Vec3> buf(kBlock);
+  auto explicit_part = [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; k += kBlock) {
+      std::size_t n = std::min(kBlock, e - k);
+      for (std::size_t i = 0; i < n; ++i) buf[i] = f.position(k + i);
+      visit(k, {buf.data(), n});
+    }
+  };
+  std::size_t k = 0;
+  for (const DeferredRun& r : f.deferred) {
+    explicit_part(k, r.begin);
+    for (std::size_t i = 0; i < r.count; i += kBlock) {
+      std::size_t n = std::min(kBlock, r.count - i);
+      r.source->positions(i, n, buf.data());
+      visit(r.begin + i, {buf.data(), n});
+    }
+    k = r.begin + r.count;
+  }
+  explicit_part(k, f.size());
+}
+
 Frame subset(const Frame& f, std::span<const std::size_t> keep) {
+  TUBULE_CHECK(f.complete());
   Frame out;
   out.time_s = f.time_s;
   bool velocity = !f.vx.empty();
@@ -81,6 +170,7 @@ Frame subset(const Frame& f, std::span<const std::size_t> keep) {
 }
 
 void append(Frame& to, const Frame& from) {
+  TUBULE_CHECK(to.complete() && from.complete());
   bool velocity = !to.vx.empty() && !from.vx.empty();
   auto add = [](auto& a, const auto& b) { a.insert(a.end(), b.begin(), b.end()); };
   add(to.px, from.px), add(to.py, from.py), add(to.pz, from.pz);

@@ -6,6 +6,7 @@
 #include "core/transform.h"
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <new>
 #include <span>
@@ -53,6 +54,38 @@ std::string_view subunit_name(Subunit s);
 
 inline Phase phase_of(float i) { return i <= 0.0f ? Phase::Free : (i >= 1.0f ? Phase::Assembled : Phase::Cap); }
 
+struct Frame;
+
+// A stretch of assembled microtubule lattice that a producer describes instead of writing: for a
+// cell-scale scene almost every instance of a frame is a copy of its rest transform (plus the fiber's
+// motion), and writing them all (~45 B each) is most of a frame's time and memory. A deferred run's
+// arrays are allocated but left unwritten (untouched pages cost no memory) until someone materializes
+// them; the renderer materializes only what it draws close enough to need (Frame::materialize).
+// The run is the rows [0, rows()) of one microtubule's lattice, in lattice order, all assembled.
+class DeferredInstances {
+ public:
+  virtual ~DeferredInstances() = default;
+  // Writes every array (velocities when `out` has them) of run instances [first, first + n) to out from
+  // index `at` on: the values the producer would have written.
+  virtual void write(std::size_t first, std::size_t n, Frame& out, std::size_t at) const = 0;
+  // The positions of run instances [first, first + n), without writing the frame.
+  virtual void positions(std::size_t first, std::size_t n, Vec3* out) const = 0;
+  virtual std::int32_t microtubule() const = 0;
+  virtual int protofilaments() const = 0;
+  virtual int rows() const = 0;
+  // The run instance where row r begins, r in [0, rows()]; row_begin(rows()) is the run's size.
+  virtual std::size_t row_begin(int r) const = 0;
+  // Changes whenever the transforms or templates of [first, first + n) may have: a key for caches.
+  virtual std::uint64_t content_key(std::size_t first, std::size_t n) const = 0;
+};
+
+struct DeferredRun {
+  std::size_t begin = 0, count = 0;  // frame indices [begin, begin + count)
+  std::shared_ptr<const DeferredInstances> source;
+  std::vector<std::uint64_t> written;  // one bit per instance: materialized
+  bool is_written(std::size_t k) const { return (written[(k - begin) >> 6] >> ((k - begin) & 63)) & 1u; }
+};
+
 struct Frame {
   double time_s = 0.0;
 
@@ -67,12 +100,25 @@ struct Frame {
   FrameArray<std::int32_t> mt, pf, row;
   FrameArray<Subunit> subunit;
 
+  // Deferred runs (DeferredInstances), sorted and disjoint: their instances count in size() and are
+  // readable only once materialized. Empty for a frame evaluated without EvaluateOptions::defer_assembled.
+  // A deferred run refers to the model that made it, which must outlive the frame's use.
+  std::vector<DeferredRun> deferred;
+
   std::size_t size() const { return px.size(); }
-  // New instances: zero transform and velocity, template 0, free, no nucleotide, identity -1.
+  // Whether every array of every instance may be read (no unwritten deferred instance).
+  bool complete() const;
+  // Writes the deferred instances of frame index ranges [first, second) not yet written (parallel), or
+  // of the whole frame; a frame materialized in full drops its deferred runs.
+  void materialize(std::span<const std::pair<std::size_t, std::size_t>> ranges);
+  void materialize();
+  // New instances: zero transform and velocity, template 0, free, no nucleotide, identity -1. Both
+  // resizes drop the deferred runs that do not fit in n.
   void resize(std::size_t n, bool with_velocity = false);
   // New instances uninitialised: for a producer that writes every array of every new instance.
   void resize_for_overwrite(std::size_t n, bool with_velocity = false);
   void reserve(std::size_t n);
+  void drop_deferred_beyond(std::size_t n);
 
   Transform transform(std::size_t k) const { return {{px[k], py[k], pz[k]}, Quat(qw[k], qx[k], qy[k], qz[k])}; }
   Vec3 position(std::size_t k) const { return {px[k], py[k], pz[k]}; }
@@ -87,8 +133,12 @@ struct Frame {
   }
 };
 
+// Calls visit(first, positions) for consecutive blocks of f's instances, in order, deferred ones through
+// their source (nothing is written): bounds and framing of a deferred frame. Serial.
+void for_each_position(const Frame& f, const std::function<void(std::size_t, std::span<const Vec3>)>& visit);
+
 // The instances `keep` of f (indices, in that order) as a frame of their own, velocities included
-// when f has them: the selections of `tubule export`.
+// when f has them: the selections of `tubule export`. f must be complete, as for append.
 Frame subset(const Frame& f, std::span<const std::size_t> keep);
 
 // Appends the instances of `from` to `to` (velocities only when both have them).

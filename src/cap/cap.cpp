@@ -7,7 +7,10 @@
 #include "core/stream_copy.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstring>
+#include <memory>
 
 namespace tubule {
 
@@ -43,6 +46,8 @@ CapMicrotubule build_cap_microtubule(std::int32_t id, Fiber fiber, MicrotubuleLa
   mt.length = std::move(length);
   mt.blend = ShapeBlend(mt.length, params.transition_s);
   mt.key = stream_key(seed, 0x43415000u /* "CAP" */, static_cast<std::uint64_t>(id), Purpose::Cap);
+  static std::atomic<std::uint64_t> builds{0};
+  mt.serial = ++builds;
   const MicrotubuleLattice& lat = mt.lattice;
   std::size_t n = 2 * lat.size();
   mt.frames = FiberFrames(mt.fiber);
@@ -294,103 +299,173 @@ void write_identity(const CapMicrotubule& mt, std::size_t m, Frame& out, std::si
   out.subunit[o] = (m & 1) == 0 ? Subunit::Alpha : Subunit::Beta;
 }
 
-// The transforms of the first `bulk` monomers (wholly assembled rows): v1, at rest plus the fiber
-// motion. Precomputed rest transforms are copied; computed ones (rest_on_demand) go through a small
-// buffer, so the frame is written with streaming stores either way.
-void write_bulk_transforms(const CapMicrotubule& mt, const MtFrame& f, std::size_t bulk, Frame& out, std::size_t o) {
+// The transforms of monomers [m0, m1) of the wholly assembled rows: v1, at rest plus the fiber motion,
+// to out from index o on. Precomputed rest transforms are copied; computed ones (rest_on_demand) go
+// through a small buffer, so the frame is written with streaming stores either way.
+void write_bulk_transforms(const CapMicrotubule& mt, const MtFrame& f, std::size_t m0, std::size_t m1, Frame& out,
+                           std::size_t o) {
+  const std::size_t n = m1 - m0;
   if (!mt.rest_on_demand()) {
-    stream_copy(&out.qw[o], mt.qw.data(), bulk * sizeof(float));
-    stream_copy(&out.qx[o], mt.qx.data(), bulk * sizeof(float));
-    stream_copy(&out.qy[o], mt.qy.data(), bulk * sizeof(float));
-    stream_copy(&out.qz[o], mt.qz.data(), bulk * sizeof(float));
+    stream_copy(&out.qw[o], mt.qw.data() + m0, n * sizeof(float));
+    stream_copy(&out.qx[o], mt.qx.data() + m0, n * sizeof(float));
+    stream_copy(&out.qy[o], mt.qy.data() + m0, n * sizeof(float));
+    stream_copy(&out.qz[o], mt.qz.data() + m0, n * sizeof(float));
     if (f.motion.empty()) {
-      stream_copy(&out.px[o], mt.px.data(), bulk * sizeof(float));
-      stream_copy(&out.py[o], mt.py.data(), bulk * sizeof(float));
-      stream_copy(&out.pz[o], mt.pz.data(), bulk * sizeof(float));
+      stream_copy(&out.px[o], mt.px.data() + m0, n * sizeof(float));
+      stream_copy(&out.py[o], mt.py.data() + m0, n * sizeof(float));
+      stream_copy(&out.pz[o], mt.pz.data() + m0, n * sizeof(float));
     } else {
-      for (std::size_t m = 0; m < bulk; ++m) {
+      for (std::size_t i = 0; i < n; ++i) {
+        std::size_t m = m0 + i;
         Vec3 d = motion_at(f, mt, mt.s_nm[m]);
-        out.px[o + m] = mt.px[m] + d.x;
-        out.py[o + m] = mt.py[m] + d.y;
-        out.pz[o + m] = mt.pz[m] + d.z;
+        out.px[o + i] = mt.px[m] + d.x;
+        out.py[o + i] = mt.py[m] + d.y;
+        out.pz[o + i] = mt.pz[m] + d.z;
       }
     }
     return;
   }
   constexpr std::size_t kBuffer = 1024;
   alignas(16) float buf[7][kBuffer];
-  for (std::size_t b = 0; b < bulk; b += kBuffer) {
-    std::size_t n = std::min(kBuffer, bulk - b);
-    for (std::size_t i = 0; i < n; ++i) {
-      Transform x = assembled(mt, f, b + i);
+  for (std::size_t b = 0; b < n; b += kBuffer) {
+    std::size_t c = std::min(kBuffer, n - b);
+    for (std::size_t i = 0; i < c; ++i) {
+      Transform x = assembled(mt, f, m0 + b + i);
       buf[0][i] = x.position.x, buf[1][i] = x.position.y, buf[2][i] = x.position.z;
       buf[3][i] = x.rotation.w, buf[4][i] = x.rotation.x, buf[5][i] = x.rotation.y, buf[6][i] = x.rotation.z;
     }
     float* dst[7] = {&out.px[o + b], &out.py[o + b], &out.pz[o + b], &out.qw[o + b],
                      &out.qx[o + b], &out.qy[o + b], &out.qz[o + b]};
-    for (int a = 0; a < 7; ++a) stream_copy(dst[a], buf[a], n * sizeof(float));
+    for (int a = 0; a < 7; ++a) stream_copy(dst[a], buf[a], c * sizeof(float));
   }
 }
 
-void fill_microtubule(const CapMicrotubule& mt, const MtFrame& f, Frame& out, std::size_t o,
-                      const MtFrame* before, const MtFrame* after, double h) {
+// Every array of monomers [m0, m1) of the wholly assembled rows (m1 <= 2 * first_slot(f.bulk_rows)), to
+// out from index o on; velocities with `before` and `after` (frames at t -+ h).
+void write_bulk(const CapMicrotubule& mt, const MtFrame& f, std::size_t m0, std::size_t m1, Frame& out, std::size_t o,
+                const MtFrame* before, const MtFrame* after, double h) {
   const MicrotubuleLattice& lat = mt.lattice;
-  std::size_t bulk = 2 * lat.first_slot(static_cast<int>(f.bulk_rows));
-  // Fast path: wholly assembled rows, with streaming stores (the frame is not read back here).
-  write_bulk_transforms(mt, f, bulk, out, o);
+  const std::size_t n = m1 - m0;
+  // Fast path, with streaming stores (the frame is not read back here).
+  write_bulk_transforms(mt, f, m0, m1, out, o);
   // Protofilament and row per monomer from the lattice's per-slot arrays, through a small buffer so
   // the frame is still written with streaming stores.
   {
-    constexpr std::size_t kBuffer = 2048;  // monomers (even)
+    constexpr std::size_t kBuffer = 2048;
     alignas(16) std::int32_t pf_buf[kBuffer], row_buf[kBuffer];
     const auto& lat_pf = lat.pf();
     const auto& lat_row = lat.row();
-    for (std::size_t b = 0; b < bulk; b += kBuffer) {
-      std::size_t n = std::min(kBuffer, bulk - b), slot = b / 2;  // bulk and b are even
-      for (std::size_t j = 0; j < n / 2; ++j) {
-        pf_buf[2 * j] = pf_buf[2 * j + 1] = lat_pf[slot + j];
-        row_buf[2 * j] = row_buf[2 * j + 1] = lat_row[slot + j];
+    for (std::size_t b = 0; b < n; b += kBuffer) {
+      std::size_t c = std::min(kBuffer, n - b);
+      for (std::size_t i = 0; i < c; ++i) {
+        std::size_t slot = (m0 + b + i) / 2;
+        pf_buf[i] = lat_pf[slot];
+        row_buf[i] = lat_row[slot];
       }
-      stream_copy(&out.pf[o + b], pf_buf, n * sizeof(std::int32_t));
-      stream_copy(&out.row[o + b], row_buf, n * sizeof(std::int32_t));
+      stream_copy(&out.pf[o + b], pf_buf, c * sizeof(std::int32_t));
+      stream_copy(&out.row[o + b], row_buf, c * sizeof(std::int32_t));
     }
   }
   static_assert(sizeof(Phase) == 1);
-  stream_fill(reinterpret_cast<std::uint8_t*>(&out.phase[o]), static_cast<std::uint8_t>(Phase::Assembled), bulk);
-  stream_fill(&out.mt[o], mt.id, bulk);
+  stream_fill(reinterpret_cast<std::uint8_t*>(&out.phase[o]), static_cast<std::uint8_t>(Phase::Assembled), n);
+  stream_fill(&out.mt[o], mt.id, n);
   // Nucleotides: GDP far behind the tip, per beta near it.
   double gdp_before = f.tip_nm - f.p.hydrolysis.gtp_cap_length_nm - f.p.hydrolysis.hydrolysis_region_nm;
-  for (std::size_t m = 0; m < bulk; m += 2) {
-    out.template_id[o + m] = 0;
-    out.template_id[o + m + 1] = 1;
-    out.subunit[o + m] = Subunit::Alpha;
-    out.subunit[o + m + 1] = Subunit::Beta;
-    out.nucleotide[o + m] = Nucleotide::None;
-    out.nucleotide[o + m + 1] = (mt.s_of(m + 1) < gdp_before || f.shrinking_end)
-                                    ? Nucleotide::Gdp
-                                    : nucleotide_of(mt, f, m + 1, f.tip_nm - lat.s_nm()[m / 2]);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t m = m0 + i;
+    bool beta = (m & 1) != 0;
+    out.template_id[o + i] = beta ? 1 : 0;
+    out.subunit[o + i] = beta ? Subunit::Beta : Subunit::Alpha;
+    if (!beta) {
+      out.nucleotide[o + i] = Nucleotide::None;
+      continue;
+    }
+    double s_dimer = lat.s_nm()[m / 2];
+    // The beta's own arc length only near the tip (on the computed-rest path it costs a lattice lookup).
+    out.nucleotide[o + i] = f.shrinking_end || s_dimer < gdp_before - lat.geometry().monomer_length_nm
+                                ? Nucleotide::Gdp
+                                : (mt.s_of(m) < gdp_before ? Nucleotide::Gdp : nucleotide_of(mt, f, m, f.tip_nm - s_dimer));
   }
-  bool vel = before && after;
-  if (vel) {
+  if (before && after) {
     auto inv = static_cast<float>(0.5 / h);
     std::size_t fast = 2 * lat.first_slot(static_cast<int>(std::min({f.bulk_rows, before->bulk_rows, after->bulk_rows})));
-    for (std::size_t m = 0; m < fast; ++m) {
-      float s = mt.s_of(m);
-      Vec3 v = (motion_at(*after, mt, s) - motion_at(*before, mt, s)) * inv;
-      out.vx[o + m] = v.x;
-      out.vy[o + m] = v.y;
-      out.vz[o + m] = v.z;
-    }
-    for (std::size_t m = fast; m < bulk; ++m) {
-      MonomerResult a{}, b{};
-      evaluate_monomer(mt, *before, m, a, nullptr);
-      evaluate_monomer(mt, *after, m, b, nullptr);
-      Vec3 v = (b.x.position - a.x.position) * inv;
-      out.vx[o + m] = v.x;
-      out.vy[o + m] = v.y;
-      out.vz[o + m] = v.z;
+    for (std::size_t i = 0; i < n; ++i) {
+      std::size_t m = m0 + i;
+      Vec3 v;
+      if (m < fast) {
+        float s = mt.s_of(m);
+        v = (motion_at(*after, mt, s) - motion_at(*before, mt, s)) * inv;
+      } else {
+        MonomerResult a{}, b{};
+        evaluate_monomer(mt, *before, m, a, nullptr);
+        evaluate_monomer(mt, *after, m, b, nullptr);
+        v = (b.x.position - a.x.position) * inv;
+      }
+      out.vx[o + i] = v.x;
+      out.vy[o + i] = v.y;
+      out.vz[o + i] = v.z;
     }
   }
+}
+
+// The wholly assembled rows of one microtubule at one time, described rather than written
+// (EvaluateOptions::defer_assembled): write() gives what fill_microtubule would have written.
+class DeferredBulk final : public DeferredInstances {
+ public:
+  DeferredBulk(const CapMicrotubule& mt, MtFrame f, const MtFrame* before, const MtFrame* after, double h)
+      : mt_(mt), f_(std::move(f)), velocities_(before && after), h_(h) {
+    if (velocities_) before_ = *before, after_ = *after;
+    bulk_ = 2 * mt_.lattice.first_slot(static_cast<int>(f_.bulk_rows));
+    std::uint64_t k = splitmix64(mt_.serial ^ 0xB0C4ull);
+    for (const Vec3& d : f_.motion)
+      for (int a = 0; a < 3; ++a) k = splitmix64(k ^ float_bits(d[a]));
+    key_ = k;
+  }
+  void write(std::size_t first, std::size_t n, Frame& out, std::size_t at) const override {
+    TUBULE_CHECK_LE(first + n, bulk_);
+    TUBULE_CHECK_EQ(out.vx.empty(), !velocities_);
+    write_bulk(mt_, f_, first, first + n, out, at, velocities_ ? &before_ : nullptr, velocities_ ? &after_ : nullptr, h_);
+  }
+  void positions(std::size_t first, std::size_t n, Vec3* out) const override {
+    for (std::size_t i = 0; i < n; ++i) {
+      std::size_t m = first + i;
+      if (mt_.rest_on_demand()) {
+        out[i] = assembled(mt_, f_, m).position;
+      } else {
+        out[i] = Vec3(mt_.px[m], mt_.py[m], mt_.pz[m]);
+        if (!f_.motion.empty()) out[i] += motion_at(f_, mt_, mt_.s_nm[m]);
+      }
+    }
+  }
+  std::int32_t microtubule() const override { return mt_.id; }
+  int protofilaments() const override { return mt_.lattice.geometry().protofilaments; }
+  int rows() const override { return static_cast<int>(f_.bulk_rows); }
+  std::size_t row_begin(int r) const override { return 2 * mt_.lattice.first_slot(r); }
+  std::uint64_t content_key(std::size_t first, std::size_t n) const override {
+    return splitmix64(key_ ^ (first * 0x9E3779B97F4A7C15ull) ^ (n << 1));
+  }
+  std::size_t size() const { return bulk_; }
+
+ private:
+  static std::uint64_t float_bits(float x) {
+    std::uint32_t u;
+    std::memcpy(&u, &x, 4);
+    return u;
+  }
+  const CapMicrotubule& mt_;
+  MtFrame f_, before_, after_;
+  bool velocities_;
+  double h_;
+  std::size_t bulk_ = 0;
+  std::uint64_t key_ = 0;
+};
+
+void fill_microtubule(const CapMicrotubule& mt, const MtFrame& f, Frame& out, std::size_t o,
+                      const MtFrame* before, const MtFrame* after, double h, bool defer) {
+  const MicrotubuleLattice& lat = mt.lattice;
+  std::size_t bulk = 2 * lat.first_slot(static_cast<int>(f.bulk_rows));
+  if (!defer) write_bulk(mt, f, 0, bulk, out, o, before, after, h);
+  bool vel = before && after;
   // The cap and the free cloud.
   std::size_t w = o + bulk;
   std::size_t end = 2 * lat.first_slot(static_cast<int>(f.end_rows));
@@ -418,7 +493,7 @@ void fill_microtubule(const CapMicrotubule& mt, const MtFrame& f, Frame& out, st
 
 }  // namespace
 
-void evaluate_cap(const CapModel& model, double t, Frame& out, double velocity_h_s) {
+void evaluate_cap(const CapModel& model, double t, Frame& out, double velocity_h_s, bool defer_assembled) {
   const auto& mts = model.microtubules;
   std::size_t n = mts.size();
   bool vel = velocity_h_s > 0.0;
@@ -444,10 +519,25 @@ void evaluate_cap(const CapModel& model, double t, Frame& out, double velocity_h
   out.resize_for_overwrite(offset[n], vel || zero_velocity);
   if (zero_velocity)
     for (auto* v : {&out.vx, &out.vy, &out.vz}) std::fill(v->begin() + static_cast<std::ptrdiff_t>(base), v->end(), 0.0f);
+  // Deferred bulk rows: described, left unwritten (a frame with zeroed velocities writes them: rare).
+  const bool defer = defer_assembled && !zero_velocity;
+  if (defer) {
+    for (std::size_t k = 0; k < n; ++k) {
+      auto run = std::make_shared<DeferredBulk>(mts[k], frames[k], vel ? &before[k] : nullptr, vel ? &after[k] : nullptr,
+                                                velocity_h_s);
+      if (run->size() == 0) continue;
+      DeferredRun d;
+      d.begin = offset[k];
+      d.count = run->size();
+      d.written.assign((d.count + 63) / 64, 0);
+      d.source = std::move(run);
+      out.deferred.push_back(std::move(d));
+    }
+  }
   parallel_for(n, 1, [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; ++k)
       fill_microtubule(mts[k], frames[k], out, offset[k], vel ? &before[k] : nullptr, vel ? &after[k] : nullptr,
-                       velocity_h_s);
+                       velocity_h_s, defer);
   });
 }
 

@@ -103,6 +103,7 @@ struct CapMicrotubule {
   LengthTrack length;
   ShapeBlend blend;
   std::uint64_t key = 0;  // random-stream key of this microtubule's cap noise (Purpose::Cap)
+  std::uint64_t serial = 0;  // unique to each build: what deferred frames' cache keys start from
 
   // Per monomer (index 2 slot + 0 alpha / 1 beta): world rest transform (v1 at rest) and arc length,
   // precomputed (RestTransforms::Keep), or, on a straight fiber without lattice noise, computed when
@@ -146,8 +147,10 @@ struct CapModel {
 
 // Appends every instanced monomer of every microtubule at time t to `out` (from out.size() on). With
 // velocity_h_s > 0, fills out.v* for the appended instances by a central difference over +-h (out must
-// then already carry velocity arrays of its current size). Pure and deterministic; parallel.
-void evaluate_cap(const CapModel& model, double t, Frame& out, double velocity_h_s = 0.0);
+// then already carry velocity arrays of its current size). With defer_assembled, the wholly assembled
+// rows of each microtubule become a deferred run of `out` (anim/frame.h) that refers to `model`: written
+// only when materialized, with the same values. Pure and deterministic; parallel.
+void evaluate_cap(const CapModel& model, double t, Frame& out, double velocity_h_s = 0.0, bool defer_assembled = false);
 
 // One monomer at time t, and its phase (tests and tools; evaluate_cap gives the same values).
 struct CapMonomer {

@@ -41,7 +41,7 @@ void evaluate(const Model& model, double t, Frame& out, const EvaluateOptions& o
   evaluate_positions(model, t, out);
   // Microtubules come last: their instance count changes with time, so they give their own velocities.
   if (!options.velocities) {
-    if (model.microtubules) evaluate_cap(*model.microtubules, t, out);
+    if (model.microtubules) evaluate_cap(*model.microtubules, t, out, 0.0, options.defer_assembled);
     return;
   }
   double h = 0.5 / model.scene.scene.fps;
@@ -58,7 +58,7 @@ void evaluate(const Model& model, double t, Frame& out, const EvaluateOptions& o
     out.vy[k] = (after.py[k] - before.py[k]) * inv;
     out.vz[k] = (after.pz[k] - before.pz[k]) * inv;
   }
-  if (model.microtubules) evaluate_cap(*model.microtubules, t, out, h);
+  if (model.microtubules) evaluate_cap(*model.microtubules, t, out, h, options.defer_assembled);
 }
 
 Frame evaluate(const Model& model, double t, const EvaluateOptions& options) {

@@ -27,6 +27,10 @@ Model build_model(const Scene& scene);
 
 struct EvaluateOptions {
   bool velocities = false;  // fill Frame::v* by a central difference over one frame interval
+  // Leave the microtubules' wholly assembled rows unwritten, as deferred runs (anim/frame.h) that the
+  // renderer materializes where it needs them: for a cell-scale scene most of a frame's time and memory.
+  // The frame then refers to the model, which must outlive its use.
+  bool defer_assembled = false;
 };
 
 void evaluate(const Model& model, double t, Frame& out, const EvaluateOptions& options = {});
