@@ -394,6 +394,97 @@ TEST(Render, AnimationBoundsCoverStartMiddleAndEndOfWhatIsShown) {
   EXPECT_NEAR(one.hi.z, all.hi.z - 60.0f, 30.0f);  // the assembled part ends a cap length behind the tip
 }
 
+TEST(Render, DeferredFramesGiveThePixelsOfCompleteOnes) {
+  // An aster of moving, growing microtubules with lattice noise, evaluated with its assembled rows
+  // deferred: far away (tubes), at mid distance (flattened groups), close up (instances), with a
+  // highlight and with motion blur, the pictures are those of the complete frame, while only what the
+  // views draw is written.
+  Scene scene;
+  scene.scene.duration_s = 10.0;
+  MicrotubulesParams mp;
+  mp.count = 6;
+  mp.layout = MicrotubuleLayout::Aster;
+  mp.fiber_length_um = 2.0;
+  mp.motion_amplitude_nm = 30.0;
+  mp.dynamics.source = LengthSource::Keyframes;
+  mp.dynamics.length_um.track = Track({{0.0, 1.0}, {10.0, 1.8}}, Interp::Linear);
+  scene.microtubules = mp;
+  Model model = build_model(scene);
+  const double t = 4.0;
+  // Views of microtubule 0, about 600 nm from its minus end.
+  Frame probe = evaluate(model, t);
+  Vec3 p(0.0f), next(0.0f), across(0.0f);  // pf 0 at rows 74 and 75, pf 6 at row 74
+  for (std::size_t k = 0; k < probe.size(); ++k) {
+    if (probe.mt[k] != 0 || probe.subunit[k] != Subunit::Alpha) continue;
+    if (probe.pf[k] == 0 && probe.row[k] == 74) p = probe.position(k);
+    if (probe.pf[k] == 0 && probe.row[k] == 75) next = probe.position(k);
+    if (probe.pf[k] == 6 && probe.row[k] == 74) across = probe.position(k);
+  }
+  Vec3 axis = glm::normalize(next - p), out = glm::normalize(p - 0.5f * (p + across));
+  const Camera far = look_at(p + 60000.0f * out, p, axis, 0.6f, 0.0f, 0.0f);
+  const Camera mid = look_at(p + 250.0f * out, p, axis, 0.8f, 0.0f, 0.0f);
+  const Camera close = look_at(p + 25.0f * out, p, axis, 1.0f, 0.0f, 0.0f);
+  for (bool blur : {false, true}) {
+    Frame complete = evaluate(model, t, {.velocities = blur});
+    Frame deferred = evaluate(model, t, {.velocities = blur, .defer_assembled = true});
+    ASSERT_EQ(deferred.size(), complete.size());
+    ASSERT_FALSE(deferred.deferred.empty());
+    RenderSettings s = small_settings(160, 90, 2);
+    s.motion_blur = blur;
+    s.shutter_s = blur ? 0.5f : 0.0f;
+    s.highlight = parse_selection("gtp beta");
+    Renderer a(tubulin_library()), b(tubulin_library());
+    a.set_frame(deferred, far, s);
+    int view = 0;
+    for (const Camera* cam : {&far, &mid, &close, &far}) {
+      a.set_camera(*cam, s);
+      b.set_frame(complete, *cam, s);
+      Accumulator x, y;
+      x.reset(s.width, s.height);
+      y.reset(s.width, s.height);
+      a.add_samples(x, s.spp);
+      b.add_samples(y, s.spp);
+      EXPECT_EQ(finish_image(x, s.finish()).rgb, finish_image(y, s.finish()).rgb);
+      EXPECT_EQ(a.stats().tube_segments, b.stats().tube_segments);
+      EXPECT_EQ(a.stats().groups, b.stats().groups);
+      EXPECT_EQ(a.stats().group_spheres, b.stats().group_spheres);
+      EXPECT_EQ(a.stats().instanced, b.stats().instanced);
+      EXPECT_EQ(a.stats().culled, b.stats().culled);
+      if (cam == &far) EXPECT_GT(a.stats().tube_segments, 0u);
+      if (cam == &mid) EXPECT_GT(a.stats().groups, 0u);
+      if (cam == &close) EXPECT_GT(a.stats().instanced, 0u);
+      if (std::getenv("TUBULE_WRITE_TEST_IMAGES"))
+        write_png(fs::temp_directory_path() / ("deferred-" + std::to_string(view) + ".png"), finish_image(x, s.finish()));
+      ++view;
+    }
+    EXPECT_FALSE(deferred.complete()) << "the views drew only part of the lattice closely";
+    // A new renderer given the deferred frame at once (set_frame), and a `show` selection, which
+    // materializes it all.
+    Renderer c(tubulin_library());
+    EXPECT_EQ(c.render(deferred, mid, s).rgb, b.render(complete, mid, s).rgb);
+    s.show = parse_selection("pf 3");
+    EXPECT_EQ(c.render(deferred, mid, s).rgb, b.render(complete, mid, s).rgb);
+    EXPECT_TRUE(deferred.complete());
+  }
+}
+
+TEST(Render, BoundsOfADeferredFrameAreThoseOfTheCompleteOne) {
+  Scene scene;
+  MicrotubulesParams mp;
+  mp.count = 3;
+  mp.layout = MicrotubuleLayout::Aster;
+  mp.fiber_length_um = 1.0;
+  mp.dynamics.source = LengthSource::Keyframes;
+  mp.dynamics.length_um = Param(0.8);
+  scene.microtubules = mp;
+  Model model = build_model(scene);
+  Frame deferred = evaluate(model, 0.0, {.defer_assembled = true});
+  Bounds a = bounds_of(deferred, 2.0f), b = bounds_of(evaluate(model, 0.0), 2.0f);
+  EXPECT_EQ(a.lo, b.lo);
+  EXPECT_EQ(a.hi, b.hi);
+  EXPECT_FALSE(deferred.complete());  // bounds read positions without writing the frame
+}
+
 TEST(Render, AssembledGroupsAreCachedAndRebuiltOnlyWhenChanged) {
   Frame f = synthetic_microtubule(200, 10);
   Renderer r(tubulin_library());

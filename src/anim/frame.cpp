@@ -129,6 +129,20 @@ void Frame::materialize() {
   materialize({&all, 1});
 }
 
+std::vector<std::pair<std::size_t, std::size_t>> written_pieces(const Frame& f, std::size_t max_length) {
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  auto add = [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; k += max_length) out.push_back({k, std::min(e, k + max_length)});
+  };
+  std::size_t k = 0;
+  for (const DeferredRun& r : f.deferred) {
+    add(k, r.begin);
+    k = r.begin + r.count;
+  }
+  add(k, f.size());
+  return out;
+}
+
 void for_each_position(const Frame& f, const std::function<void(std::size_t, std::span<const Vec3>)>& visit) {
   constexpr std::size_t kBlock = 4096;
   std::vector<Vec3> buf(kBlock);

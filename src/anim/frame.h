@@ -133,6 +133,10 @@ struct Frame {
   }
 };
 
+// The frame index ranges [first, second) outside f's deferred runs, in order, cut into pieces of at most
+// max_length instances (for parallel passes over the written instances).
+std::vector<std::pair<std::size_t, std::size_t>> written_pieces(const Frame& f, std::size_t max_length);
+
 // Calls visit(first, positions) for consecutive blocks of f's instances, in order, deferred ones through
 // their source (nothing is written): bounds and framing of a deferred frame. Serial.
 void for_each_position(const Frame& f, const std::function<void(std::size_t, std::span<const Vec3>)>& visit);

@@ -7,7 +7,13 @@ namespace tubule {
 
 Bounds bounds_of(const Frame& f, float pad) {
   Bounds b;
-  for (std::size_t k = 0; k < f.size(); ++k) b.lo = glm::min(b.lo, f.position(k)), b.hi = glm::max(b.hi, f.position(k));
+  if (f.deferred.empty()) {
+    for (std::size_t k = 0; k < f.size(); ++k) b.lo = glm::min(b.lo, f.position(k)), b.hi = glm::max(b.hi, f.position(k));
+  } else {
+    for_each_position(f, [&](std::size_t, std::span<const Vec3> p) {
+      for (const Vec3& x : p) b.lo = glm::min(b.lo, x), b.hi = glm::max(b.hi, x);
+    });
+  }
   if (!b.empty()) b.lo -= Vec3(pad), b.hi += Vec3(pad);
   return b;
 }

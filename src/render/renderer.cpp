@@ -169,6 +169,7 @@ struct Renderer::Impl {
   // Per frame.
   RTCScene top = nullptr;
   const Frame* frame = nullptr;
+  Frame* writable = nullptr;            // `frame`, when it may be materialized (it may have deferred runs)
   Frame shown;                          // the instances of settings.show, when it selects some
   std::vector<std::size_t> shown_from;  // their indices in the frame given to set_frame
   Camera cam;
@@ -270,16 +271,27 @@ struct Renderer::Impl {
   // The frame's assembled lattice in groups of kRowsPerGroup rows of one microtubule, and the rest;
   // made once per frame by prepare(), reused by every view of it (build_view).
   // Its instances are runs of consecutive frame indices (the cap generator writes a group's rows
-  // together, so there is usually one run), kept as [begin, end) pairs rather than index lists.
+  // together, so there is usually one run), kept as [begin, end) pairs rather than index lists. A run in
+  // a deferred run of the frame (anim/frame.h) is read through its source until materialized.
+  struct Run {
+    std::uint32_t begin, end;
+    std::int32_t deferred = -1;  // index in frame->deferred, or -1: written
+    int first_row = 0;           // deferred: the row at `begin`
+  };
   struct Members {
     std::uint64_t key;
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> runs;
+    std::vector<Run> runs;
     std::size_t count = 0;  // instances in the runs
     Vec3 lo{1e30f}, hi{-1e30f};
     std::uint64_t content = 0;  // hash of ids, transforms and templates (0: not yet computed)
     bool tube_ready = false;    // tube control points and radius computed
+    bool materialized = false;  // every deferred run of it written to the frame
+    bool owner_ready = false;   // its first instance (a tube's colour) written
     std::vector<Vec3> tube_pts;
     float tube_radius = 0.0f;
+    bool deferred() const {
+      return std::any_of(runs.begin(), runs.end(), [](const Run& r) { return r.deferred >= 0; });
+    }
   };
   std::vector<Members> members;
   std::vector<std::uint32_t> dynamic;
@@ -298,15 +310,22 @@ struct Renderer::Impl {
 
   void prepare(const Frame& f);
   void build_view(const Camera& camera, const RenderSettings& settings);
-  void set_frame(const Frame& f, const Camera& camera, const RenderSettings& settings) {
+  void set_frame(const Frame& f, Frame* w, const Camera& camera, const RenderSettings& settings) {
+    writable = w;
     prepare(f);
     build_view(camera, settings);
   }
+  // Every instance of m (read its arrays only once m is materialized).
   template <class F>
   static void each(const Members& m, F&& visit) {
-    for (auto [b, e] : m.runs)
-      for (std::uint32_t k = b; k < e; ++k) visit(k);
+    for (const Run& r : m.runs)
+      for (std::uint32_t k = r.begin; k < r.end; ++k) visit(k);
   }
+  // visit(position, row) for every instance of m, deferred runs through their source.
+  template <class F>
+  void each_position(const Members& m, F&& visit) const;
+  // Writes the deferred runs of these members to the frame.
+  void materialize(std::span<Members* const> which, bool owner_only);
   std::uint64_t content_hash(Members& m) const;
   void tube_points(Members& m) const;
   static constexpr int kPacket = 8;  // rays per Embree packet (rtcIntersect8)
@@ -324,27 +343,24 @@ void Renderer::Impl::prepare(const Frame& f) {
   pf_count = protofilament_counts(f);
   tones.resize(pf_count.size());
   for (std::size_t mt = 0; mt < tones.size(); ++mt) tones[mt] = microtubule_tone(static_cast<int>(mt));
-  const std::size_t n = f.size();
-  // Assembled lattice into groups of rows; everything else is dynamic. Fixed chunks of the frame are
-  // scanned in parallel into runs of one group each, then merged in chunk order, so the groups, their
-  // order and the dynamic list are those of one pass in index order, whatever the thread count.
-  struct Run {
-    std::uint64_t key;
-    std::uint32_t begin, end;
-  };
+  // Assembled lattice into groups of rows; everything else is dynamic. Pieces of the written frame are
+  // scanned in parallel into runs of one group each; a deferred run is cut into groups by its rows. The
+  // runs are merged in frame order, so the groups, their order and the dynamic list are those of one
+  // pass in index order, whatever the thread count and whether or not the frame was deferred.
   struct Chunk {
-    std::vector<Run> runs;
+    std::size_t begin = 0;
+    std::vector<std::pair<std::uint64_t, Run>> runs;
     std::vector<std::uint32_t> dynamic;
     bool bad_template = false;
   };
-  constexpr std::size_t kChunk = std::size_t{1} << 18;
-  std::vector<Chunk> chunks((n + kChunk - 1) / kChunk);
+  const auto pieces = written_pieces(f, std::size_t{1} << 18);
+  std::vector<Chunk> chunks(pieces.size() + f.deferred.size());
   const auto templates = static_cast<std::uint16_t>(lib.templates.size());
-  parallel_for(chunks.size(), 1, [&](std::size_t c0, std::size_t c1) {
+  parallel_for(pieces.size(), 1, [&](std::size_t c0, std::size_t c1) {
     for (std::size_t c = c0; c < c1; ++c) {
       Chunk& ch = chunks[c];
-      std::size_t end = std::min(n, (c + 1) * kChunk);
-      for (std::size_t k = c * kChunk; k < end; ++k) {
+      ch.begin = pieces[c].first;
+      for (std::size_t k = pieces[c].first; k < pieces[c].second; ++k) {
         ch.bad_template |= f.template_id[k] >= templates;
         if (f.phase[k] != Phase::Assembled || f.mt[k] < 0 || f.row[k] < 0) {
           ch.dynamic.push_back(static_cast<std::uint32_t>(k));
@@ -352,34 +368,49 @@ void Renderer::Impl::prepare(const Frame& f) {
         }
         std::uint64_t key = (static_cast<std::uint64_t>(f.mt[k]) << 32) | static_cast<std::uint32_t>(f.row[k] / kRowsPerGroup);
         auto k32 = static_cast<std::uint32_t>(k);
-        if (!ch.runs.empty() && ch.runs.back().key == key && ch.runs.back().end == k32) ++ch.runs.back().end;
-        else ch.runs.push_back({key, k32, k32 + 1});
+        if (!ch.runs.empty() && ch.runs.back().first == key && ch.runs.back().second.end == k32) ++ch.runs.back().second.end;
+        else ch.runs.push_back({key, Run{k32, k32 + 1}});
       }
     }
   });
+  for (std::size_t d = 0; d < f.deferred.size(); ++d) {
+    const DeferredRun& run = f.deferred[d];
+    const DeferredInstances& src = *run.source;
+    Chunk& ch = chunks[pieces.size() + d];
+    ch.begin = run.begin;
+    auto mt = static_cast<std::uint64_t>(src.microtubule());
+    for (int r = 0; r < src.rows(); r = (r / kRowsPerGroup + 1) * kRowsPerGroup) {
+      int r1 = std::min(src.rows(), (r / kRowsPerGroup + 1) * kRowsPerGroup);
+      auto b = static_cast<std::uint32_t>(run.begin + src.row_begin(r));
+      auto e = static_cast<std::uint32_t>(run.begin + src.row_begin(r1));
+      if (b < e) ch.runs.push_back({(mt << 32) | static_cast<std::uint32_t>(r / kRowsPerGroup), Run{b, e, static_cast<std::int32_t>(d), r}});
+    }
+  }
+  std::sort(chunks.begin(), chunks.end(), [](const Chunk& x, const Chunk& y) { return x.begin < y.begin; });
   std::unordered_map<std::uint64_t, std::uint32_t> group_of;
   members.clear();
   dynamic.clear();
   for (const Chunk& ch : chunks) {
     TUBULE_CHECK(!ch.bad_template);  // a template id the library does not have
     dynamic.insert(dynamic.end(), ch.dynamic.begin(), ch.dynamic.end());
-    for (const Run& r : ch.runs) {
-      auto [it, inserted] = group_of.try_emplace(r.key, static_cast<std::uint32_t>(members.size()));
+    for (const auto& [key, r] : ch.runs) {
+      auto [it, inserted] = group_of.try_emplace(key, static_cast<std::uint32_t>(members.size()));
       if (inserted) {
         members.emplace_back();
-        members.back().key = r.key;
+        members.back().key = key;
       }
       Members& m = members[it->second];
-      if (!m.runs.empty() && m.runs.back().second == r.begin) m.runs.back().second = r.end;  // across chunks
-      else m.runs.push_back({r.begin, r.end});
+      // Across pieces; a deferred run stays a run of its own.
+      if (!m.runs.empty() && m.runs.back().end == r.begin && m.runs.back().deferred < 0 && r.deferred < 0) m.runs.back().end = r.end;
+      else m.runs.push_back(r);
       m.count += r.end - r.begin;
     }
   }
+  for (Members& m : members) m.materialized = !m.deferred();
   parallel_for(members.size(), 64, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       Members& m = members[i];
-      each(m, [&](std::uint32_t k) {
-        Vec3 p = f.position(k);
+      each_position(m, [&](const Vec3& p, int) {
         m.lo = glm::min(m.lo, p);
         m.hi = glm::max(m.hi, p);
       });
@@ -387,17 +418,68 @@ void Renderer::Impl::prepare(const Frame& f) {
   });
 }
 
+template <class F>
+void Renderer::Impl::each_position(const Members& m, F&& visit) const {
+  const Frame& f = *frame;
+  constexpr std::size_t kBlock = 1024;
+  Vec3 buf[kBlock];
+  for (const Run& r : m.runs) {
+    if (r.deferred < 0 || m.materialized) {
+      for (std::uint32_t k = r.begin; k < r.end; ++k) visit(f.position(k), f.row[k]);
+      continue;
+    }
+    const DeferredRun& run = f.deferred[static_cast<std::size_t>(r.deferred)];
+    const DeferredInstances& src = *run.source;
+    int row = r.first_row;
+    std::size_t next_row = run.begin + src.row_begin(row + 1);
+    for (std::size_t k = r.begin; k < r.end; k += kBlock) {
+      std::size_t n = std::min<std::size_t>(kBlock, r.end - k);
+      src.positions(k - run.begin, n, buf);
+      for (std::size_t i = 0; i < n; ++i) {
+        while (k + i >= next_row) next_row = run.begin + src.row_begin(++row + 1);
+        visit(buf[i], row);
+      }
+    }
+  }
+}
+
+void Renderer::Impl::materialize(std::span<Members* const> which, bool owner_only) {
+  std::vector<std::pair<std::size_t, std::size_t>> ranges;
+  for (Members* m : which) {
+    if (m->materialized || (owner_only && m->owner_ready)) continue;
+    m->owner_ready = true;
+    if (owner_only) {  // the instance a tube's segments report (tube_cache.owner)
+      std::size_t k = m->runs.front().begin;
+      ranges.push_back({k, k + 1});
+      continue;
+    }
+    for (const Run& r : m->runs)
+      if (r.deferred >= 0) ranges.push_back({r.begin, r.end});
+    m->materialized = true;
+  }
+  // A const frame was complete when given (set_frame): its deferred runs are all written.
+  if (!ranges.empty() && writable) writable->materialize(ranges);
+}
+
 std::uint64_t Renderer::Impl::content_hash(Members& m) const {
   if (m.content != 0) return m.content;
   const Frame& f = *frame;
   std::uint64_t h = mix_hash(0x6D656D62u, m.count);
-  each(m, [&](std::uint32_t k) {
-    h = mix_hash(h, k);
-    h = mix_hash(h, float_bits(f.px[k]) | (float_bits(f.py[k]) << 32));
-    h = mix_hash(h, float_bits(f.pz[k]) | (float_bits(f.qw[k]) << 32));
-    h = mix_hash(h, float_bits(f.qx[k]) | (float_bits(f.qy[k]) << 32));
-    h = mix_hash(h, float_bits(f.qz[k]) | (static_cast<std::uint64_t>(f.template_id[k]) << 32));
-  });
+  for (const Run& r : m.runs) {
+    if (r.deferred >= 0) {  // the source's key, whether or not the run is written yet
+      const DeferredRun& run = f.deferred[static_cast<std::size_t>(r.deferred)];
+      h = mix_hash(h, (static_cast<std::uint64_t>(r.begin) << 32) | r.end);
+      h = mix_hash(h, run.source->content_key(r.begin - run.begin, r.end - r.begin));
+      continue;
+    }
+    for (std::uint32_t k = r.begin; k < r.end; ++k) {
+      h = mix_hash(h, k);
+      h = mix_hash(h, float_bits(f.px[k]) | (float_bits(f.py[k]) << 32));
+      h = mix_hash(h, float_bits(f.pz[k]) | (float_bits(f.qw[k]) << 32));
+      h = mix_hash(h, float_bits(f.qx[k]) | (float_bits(f.qy[k]) << 32));
+      h = mix_hash(h, float_bits(f.qz[k]) | (static_cast<std::uint64_t>(f.template_id[k]) << 32));
+    }
+  }
   m.content = h == 0 ? 1 : h;
   return m.content;
 }
@@ -406,7 +488,6 @@ std::uint64_t Renderer::Impl::content_hash(Members& m) const {
 // mean distance from the axis plus most of a blob.
 void Renderer::Impl::tube_points(Members& m) const {
   if (m.tube_ready) return;
-  const Frame& f = *frame;
   float blob = 0.0f;
   for (const auto& t : lib.templates) blob = std::max(blob, t.at(Lod::Blob)[0].radius_nm);
   int row0 = static_cast<int>(m.key & 0xffffffffu) * kRowsPerGroup;
@@ -414,9 +495,9 @@ void Renderer::Impl::tube_points(Members& m) const {
   DVec3 sum[bins];
   int cnt[bins] = {};
   for (auto& v : sum) v = DVec3(0.0);
-  each(m, [&](std::uint32_t k) {
-    int b = std::clamp((f.row[k] - row0) / kRowsPerBin, 0, bins - 1);
-    sum[b] += DVec3(f.position(k));
+  each_position(m, [&](const Vec3& p, int row) {
+    int b = std::clamp((row - row0) / kRowsPerBin, 0, bins - 1);
+    sum[b] += DVec3(p);
     ++cnt[b];
   });
   std::vector<Vec3>& pts = m.tube_pts;
@@ -425,8 +506,8 @@ void Renderer::Impl::tube_points(Members& m) const {
     if (cnt[b]) pts.push_back(Vec3(sum[b] / static_cast<double>(cnt[b])));
   Vec3 axis = pts.size() > 1 ? glm::normalize(pts.back() - pts.front() + Vec3(1e-9f)) : Vec3(0, 0, 1);
   double rsum = 0.0;
-  each(m, [&](std::uint32_t k) {
-    Vec3 d = f.position(k) - pts.front();
+  each_position(m, [&](const Vec3& p, int) {
+    Vec3 d = p - pts.front();
     rsum += glm::length(d - glm::dot(d, axis) * axis);
   });
   m.tube_radius = static_cast<float>(rsum / static_cast<double>(m.count)) + 0.8f * blob;
@@ -463,7 +544,7 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
   // 2. Per group: culled, a tube, flattened (cached) or its members instanced one by one.
   std::vector<std::uint32_t> close;  // instances that choose their own level
   std::vector<std::pair<Members*, Lod>> flat;
-  std::vector<Members*> tubes;
+  std::vector<Members*> tubes, drawn;  // drawn: flattened or instanced, so read from the frame
   for (Members& m : members) {
     Vec3 c = 0.5f * (m.lo + m.hi);
     float r = 0.5f * glm::length(m.hi - m.lo) + max_radius;
@@ -477,6 +558,7 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
       continue;
     }
     Lod lod = choose_lod(px, s.lod);
+    drawn.push_back(&m);
     if (lod == Lod::Blob || lod == Lod::Beads) {
       flat.push_back({&m, lod});
     } else {
@@ -484,6 +566,9 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
     }
   }
   close.insert(close.end(), dynamic.begin(), dynamic.end());
+  // Deferred instances this view reads: those drawn, and the one instance each tube reports.
+  materialize(drawn, false);
+  materialize(tubes, true);
 
   // Cached groups: content hash over member ids, transforms and templates.
   std::vector<Group*> rebuild;
@@ -548,7 +633,7 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
         for (const Vec3& p : pts) xyzr.insert(xyzr.end(), {p.x, p.y, p.z, radius});
         for (std::uint32_t i = 0; i + 1 < pts.size(); ++i) {
           index.push_back(base + i);
-          tc.owner.push_back(m->runs.front().first);
+          tc.owner.push_back(m->runs.front().begin);
         }
       }
       RTCScene sc = rtcNewScene(device);
@@ -802,14 +887,25 @@ void Renderer::set_camera(const Camera& camera, const RenderSettings& settings) 
 }
 
 void Renderer::set_frame(const Frame& frame, const Camera& camera, const RenderSettings& settings) {
+  TUBULE_CHECK(frame.complete());  // deferred runs come through set_frame(Frame&)
   impl_->shown_from.clear();
   if (!settings.show.active) {
-    impl_->set_frame(frame, camera, settings);
+    impl_->set_frame(frame, nullptr, camera, settings);
     return;
   }
   impl_->shown_from = matching(settings.show, frame);
   impl_->shown = subset(frame, impl_->shown_from);
-  impl_->set_frame(impl_->shown, camera, settings);
+  impl_->set_frame(impl_->shown, nullptr, camera, settings);
+}
+
+void Renderer::set_frame(Frame& frame, const Camera& camera, const RenderSettings& settings) {
+  if (settings.show.active) {  // a selection reads every instance
+    frame.materialize();
+    set_frame(static_cast<const Frame&>(frame), camera, settings);
+    return;
+  }
+  impl_->shown_from.clear();
+  impl_->set_frame(frame, &frame, camera, settings);
 }
 
 void Renderer::add_samples(Accumulator& acc, int count) const {
@@ -827,6 +923,14 @@ void Renderer::add_samples(Accumulator& acc, int count) const {
 }
 
 RgbImage Renderer::render(const Frame& frame, const Camera& camera, const RenderSettings& settings) {
+  set_frame(frame, camera, settings);
+  Accumulator acc;
+  acc.reset(settings.width, settings.height);
+  add_samples(acc, settings.spp);
+  return finish_image(acc, settings.finish());
+}
+
+RgbImage Renderer::render(Frame& frame, const Camera& camera, const RenderSettings& settings) {
   set_frame(frame, camera, settings);
   Accumulator acc;
   acc.reset(settings.width, settings.height);

@@ -77,8 +77,12 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   // Builds the acceleration structures of a frame, seen by `camera` (level of detail and culling
-  // depend on it). `frame` must stay alive and unchanged until the next set_frame.
+  // depend on it). `frame` must stay alive and unchanged until the next set_frame. A const frame must be
+  // complete; a frame with deferred runs (EvaluateOptions::defer_assembled) has the instances that a
+  // view draws, or reports as a tube's colour, materialized as it goes (and every instance when
+  // settings.show selects some), and gives the pixels of the complete frame.
   void set_frame(const Frame& frame, const Camera& camera, const RenderSettings& settings);
+  void set_frame(Frame& frame, const Camera& camera, const RenderSettings& settings);
   // A new view of the frame of the last set_frame (still alive and unchanged), with its `show`
   // selection: only the per-view work (culling, levels of detail, tubes and groups from their caches,
   // the top-level scene) is redone, not the pass over every instance.
@@ -88,6 +92,7 @@ class Renderer {
   void add_samples(Accumulator& acc, int count) const;
   // set_frame, settings.spp samples, finish.
   RgbImage render(const Frame& frame, const Camera& camera, const RenderSettings& settings);
+  RgbImage render(Frame& frame, const Camera& camera, const RenderSettings& settings);
 
   const RenderStats& stats() const;
   const MoleculeLibrary& library() const;

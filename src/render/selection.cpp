@@ -25,14 +25,14 @@ bool Selection::matches(const Frame& f, std::size_t k, int pf_count) const {
 }
 
 std::vector<int> protofilament_counts(const Frame& f) {
-  // Per chunk of the frame in parallel, then the largest of the chunks' counts (a maximum: the same
-  // result in any order).
-  constexpr std::size_t kChunk = std::size_t{1} << 18;
-  std::vector<std::vector<int>> counts((f.size() + kChunk - 1) / kChunk);
-  parallel_for(counts.size(), 1, [&](std::size_t c0, std::size_t c1) {
+  // Per piece of the frame in parallel, then the largest of the pieces' counts (a maximum: the same
+  // result in any order); a deferred run of whole rows has all its microtubule's protofilaments.
+  const auto pieces = written_pieces(f, std::size_t{1} << 18);
+  std::vector<std::vector<int>> counts(pieces.size() + 1);
+  parallel_for(pieces.size(), 1, [&](std::size_t c0, std::size_t c1) {
     for (std::size_t c = c0; c < c1; ++c) {
       std::vector<int>& count = counts[c];
-      for (std::size_t k = c * kChunk; k < std::min(f.size(), (c + 1) * kChunk); ++k) {
+      for (std::size_t k = pieces[c].first; k < pieces[c].second; ++k) {
         if (f.mt[k] < 0) continue;
         auto mt = static_cast<std::size_t>(f.mt[k]);
         if (mt >= count.size()) count.resize(mt + 1, 0);
@@ -40,6 +40,12 @@ std::vector<int> protofilament_counts(const Frame& f) {
       }
     }
   });
+  for (const DeferredRun& r : f.deferred) {
+    std::vector<int>& count = counts.back();
+    auto mt = static_cast<std::size_t>(r.source->microtubule());
+    if (mt >= count.size()) count.resize(mt + 1, 0);
+    count[mt] = std::max(count[mt], r.source->protofilaments());
+  }
   std::vector<int> all;
   for (const std::vector<int>& count : counts) {
     if (count.size() > all.size()) all.resize(count.size(), 0);
@@ -49,6 +55,7 @@ std::vector<int> protofilament_counts(const Frame& f) {
 }
 
 std::vector<std::size_t> matching(const Selection& s, const Frame& f) {
+  TUBULE_CHECK(f.complete());
   std::vector<int> pf_count = protofilament_counts(f);
   std::vector<std::size_t> out;
   for (std::size_t k = 0; k < f.size(); ++k)
