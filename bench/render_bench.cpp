@@ -4,11 +4,13 @@
 // build time and peak memory, the preview rate at 960x540 (1 spp, one AO ray) and the time of a final
 // 1920x1080 frame at 16 spp.
 //
-// Each scene is read from bench/SCENE.toml and built by the model (build_model + evaluate at t = 0, the
-// path `tubule render` takes), so "build s" and the peak memory are those of the whole pipeline. Views:
+// Each scene is read from bench/SCENE.toml and built by the model (build_model + evaluate at t = 0 with
+// the assembled rows deferred, the path `tubule render` takes; --complete writes the whole frame), so
+// "build s" and the peak memory are those of the whole pipeline; the views of one scene share its frame,
+// so a later view's peak includes what the earlier ones materialized. Views:
 // single-mt from its file's camera; aster-100 and cell-300 an overview; cell-300 also a view from
 // inside the aster, 1.5 um from the centrosome, filled by the converging microtubules.
-// Run: build/bench/tubule_render_bench [--final] [scene ...]
+// Run: build/bench/tubule_render_bench [--final] [--complete] [scene ...]
 #include "model/model.h"
 #include "render/camera.h"
 #include "render/library.h"
@@ -57,10 +59,11 @@ std::vector<View> views_of(const std::string& name, const Scene& scene, const Fr
 
 int main(int argc, char** argv) {
   using namespace tubule;
-  bool final_frames = false;
+  bool final_frames = false, complete = false;
   std::vector<std::string> only;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--final") == 0) final_frames = true;
+    else if (std::strcmp(argv[i], "--complete") == 0) complete = true;
     else only.emplace_back(argv[i]);
   }
   const std::vector<std::string> scenes = {"single-mt", "aster-100", "cell-300"};
@@ -71,9 +74,11 @@ int main(int argc, char** argv) {
     double t0 = now_s();
     Scene scene = read_scene_file(std::string(TUBULE_SOURCE_DIR "/bench/") + name + ".toml").scene;
     Model model = build_model(scene);
+    fmt::print("DEBUG after build peak {:.0f}\n", peak_rss_mib());
     double t1 = now_s();
-    Frame frame = evaluate(model, 0.0);
+    Frame frame = evaluate(model, 0.0, {.defer_assembled = !complete});
     double build = now_s() - t0, evaluate_s = now_s() - t1;
+    fmt::print("DEBUG after evaluate peak {:.0f}\n", peak_rss_mib());
     MoleculeLibrary library = build_library(scene);
     float pad = 0.0f;
     for (const auto& t : library.templates) pad = std::max(pad, t.bounding_radius_nm);
@@ -122,13 +127,18 @@ int main(int argc, char** argv) {
         write_png(fmt::format("bench-{}-{}.png", name, v.name == "close up" ? "close" : v.name), img);
       }
       const RenderStats& st = renderer.stats();
+      std::size_t unwritten = 0;  // deferred instances not yet materialized
+      for (const DeferredRun& r : frame.deferred) {
+        unwritten += r.count;
+        for (std::uint64_t w : r.written) unwritten -= static_cast<std::size_t>(__builtin_popcountll(w));
+      }
       fmt::print("{:<10} {:<9} {:>9} {:>8.2f} {:>9.0f} | {:>8.3f} {:>8.3f} {:>10.1f} {:>9} | {:>9}\n", name, v.name,
                  frame.size() / 2, build, peak_rss_mib(), set / reps, trace / reps, reps / (set + trace),
                  st.tube_segments, final_s);
       fmt::print("           ({} instanced, {} groups with {} spheres, {} flattened, {} culled; build_model {:.2f} s, "
-                 "evaluate {:.2f} s, new frame {:.3f} s)\n",
+                 "evaluate {:.2f} s, new frame {:.3f} s; {:.1f} % of the frame written)\n",
                  st.instanced, st.groups, st.group_spheres, st.flattened_spheres, st.culled, build - evaluate_s,
-                 evaluate_s, new_frame);
+                 evaluate_s, new_frame, 100.0 * static_cast<double>(frame.size() - unwritten) / static_cast<double>(frame.size()));
     }
   }
   return 0;

@@ -68,6 +68,7 @@ void MovieJob::run(Scene scene, std::filesystem::path output) {
       RenderSettings s = render_settings_at(scene, t, k);
       EvaluateOptions eo;
       eo.velocities = s.motion_blur;
+      eo.defer_assembled = true;  // the renderer writes only what it draws closely
       evaluate(model, t, frame, eo);
       RgbImage img = renderer.render(frame, camera_at(scene.camera, t, bounds, scene.render.depth_of_field), s);
       if (writer) writer->add(img);

@@ -211,6 +211,7 @@ void RenderWorker::run() {
         // Model when anything a Frame depends on changed.
         if (data_changed || !st.model_scene || !(model_part(*st.model_scene) == model_part(scene))) {
           auto t0 = Clock::now();
+          st.frame = {};  // it may refer to the old model (deferred runs)
           st.model = build_model(scene);
           st.model_scene = scene;
           s.model_build_s = seconds_since(t0);
@@ -234,6 +235,7 @@ void RenderWorker::run() {
           auto t0 = Clock::now();
           EvaluateOptions eo;
           eo.velocities = rs.motion_blur;
+          eo.defer_assembled = true;  // the renderer writes only what it draws closely (and what is picked)
           evaluate(st.model, req->t, st.frame, eo);
           st.renderer_has_frame = false;
           st.frame_t = req->t;

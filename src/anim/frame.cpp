@@ -129,6 +129,18 @@ void Frame::materialize() {
   materialize({&all, 1});
 }
 
+void copy_instance(const Frame& from, std::size_t k, Frame& to, std::size_t i) {
+  to.set_transform(i, from.transform(k));
+  if (!to.vx.empty() && !from.vx.empty()) to.vx[i] = from.vx[k], to.vy[i] = from.vy[k], to.vz[i] = from.vz[k];
+  to.template_id[i] = from.template_id[k];
+  to.phase[i] = from.phase[k];
+  to.nucleotide[i] = from.nucleotide[k];
+  to.mt[i] = from.mt[k];
+  to.pf[i] = from.pf[k];
+  to.row[i] = from.row[k];
+  to.subunit[i] = from.subunit[k];
+}
+
 std::vector<std::pair<std::size_t, std::size_t>> written_pieces(const Frame& f, std::size_t max_length) {
   std::vector<std::pair<std::size_t, std::size_t>> out;
   auto add = [&](std::size_t b, std::size_t e) {

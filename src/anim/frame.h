@@ -65,8 +65,8 @@ struct Frame;
 class DeferredInstances {
  public:
   virtual ~DeferredInstances() = default;
-  // Writes every array (velocities when `out` has them) of run instances [first, first + n) to out from
-  // index `at` on: the values the producer would have written.
+  // Writes every array of run instances [first, first + n) to out from index `at` on (velocities when
+  // `out` has them): the values the producer would have written. `out` may be another frame.
   virtual void write(std::size_t first, std::size_t n, Frame& out, std::size_t at) const = 0;
   // The positions of run instances [first, first + n), without writing the frame.
   virtual void positions(std::size_t first, std::size_t n, Vec3* out) const = 0;
@@ -132,6 +132,10 @@ struct Frame {
     qz[k] = x.rotation.z;
   }
 };
+
+// Copies every array of instance k of `from` to instance i of `to` (velocities when both have them);
+// `from` must have k written.
+void copy_instance(const Frame& from, std::size_t k, Frame& to, std::size_t i);
 
 // The frame index ranges [first, second) outside f's deferred runs, in order, cut into pieces of at most
 // max_length instances (for parallel passes over the written instances).

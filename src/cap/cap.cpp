@@ -423,8 +423,9 @@ class DeferredBulk final : public DeferredInstances {
   }
   void write(std::size_t first, std::size_t n, Frame& out, std::size_t at) const override {
     TUBULE_CHECK_LE(first + n, bulk_);
-    TUBULE_CHECK_EQ(out.vx.empty(), !velocities_);
-    write_bulk(mt_, f_, first, first + n, out, at, velocities_ ? &before_ : nullptr, velocities_ ? &after_ : nullptr, h_);
+    TUBULE_CHECK(out.vx.empty() || velocities_);  // velocities only where the frame has them
+    bool v = velocities_ && !out.vx.empty();
+    write_bulk(mt_, f_, first, first + n, out, at, v ? &before_ : nullptr, v ? &after_ : nullptr, h_);
   }
   void positions(std::size_t first, std::size_t n, Vec3* out) const override {
     for (std::size_t i = 0; i < n; ++i) {

@@ -286,7 +286,6 @@ struct Renderer::Impl {
     std::uint64_t content = 0;  // hash of ids, transforms and templates (0: not yet computed)
     bool tube_ready = false;    // tube control points and radius computed
     bool materialized = false;  // every deferred run of it written to the frame
-    bool owner_ready = false;   // its first instance (a tube's colour) written
     std::vector<Vec3> tube_pts;
     float tube_radius = 0.0f;
     bool deferred() const {
@@ -304,7 +303,9 @@ struct Renderer::Impl {
     std::uint64_t frame = 0;
     std::vector<std::uint32_t> members;  // indices into `members`
     RTCScene scene = nullptr;
-    std::vector<std::uint32_t> owner;
+    std::vector<std::uint32_t> owner;         // per segment: the frame instance it reports (pick)
+    std::vector<std::uint32_t> segment_tube;  // per segment: its tube, an instance of `owners`
+    Frame owners;  // per tube, a copy of its first instance, for shading: deferred ones are not written
     std::size_t segments = 0;
   } tube_cache;
 
@@ -325,15 +326,16 @@ struct Renderer::Impl {
   template <class F>
   void each_position(const Members& m, F&& visit) const;
   // Writes the deferred runs of these members to the frame.
-  void materialize(std::span<Members* const> which, bool owner_only);
+  void materialize(std::span<Members* const> which);
   std::uint64_t content_hash(Members& m) const;
   void tube_points(Members& m) const;
   static constexpr int kPacket = 8;  // rays per Embree packet (rtcIntersect8)
   void shade_packet(std::size_t x0, std::size_t y, int m, int w, int h, int first, int count, float* colour,
                     float* emission) const;
-  Vec3 base_colour(std::size_t k, float dist, bool tube) const;
-  bool highlighted(std::size_t k) const {
-    return s.highlight.active && s.highlight.matches(*frame, k, frame->mt[k] >= 0 && frame->mt[k] < static_cast<int>(pf_count.size()) ? pf_count[frame->mt[k]] : 0);
+  // Of instance k of f: the frame, or for a tube hit TubeCache::owners.
+  Vec3 base_colour(const Frame& f, std::size_t k, float dist, bool tube) const;
+  bool highlighted(const Frame& f, std::size_t k) const {
+    return s.highlight.active && s.highlight.matches(f, k, f.mt[k] >= 0 && f.mt[k] < static_cast<int>(pf_count.size()) ? pf_count[f.mt[k]] : 0);
   }
 };
 
@@ -443,16 +445,10 @@ void Renderer::Impl::each_position(const Members& m, F&& visit) const {
   }
 }
 
-void Renderer::Impl::materialize(std::span<Members* const> which, bool owner_only) {
+void Renderer::Impl::materialize(std::span<Members* const> which) {
   std::vector<std::pair<std::size_t, std::size_t>> ranges;
   for (Members* m : which) {
-    if (m->materialized || (owner_only && m->owner_ready)) continue;
-    m->owner_ready = true;
-    if (owner_only) {  // the instance a tube's segments report (tube_cache.owner)
-      std::size_t k = m->runs.front().begin;
-      ranges.push_back({k, k + 1});
-      continue;
-    }
+    if (m->materialized) continue;
     for (const Run& r : m->runs)
       if (r.deferred >= 0) ranges.push_back({r.begin, r.end});
     m->materialized = true;
@@ -566,9 +562,8 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
     }
   }
   close.insert(close.end(), dynamic.begin(), dynamic.end());
-  // Deferred instances this view reads: those drawn, and the one instance each tube reports.
-  materialize(drawn, false);
-  materialize(tubes, true);
+  // Deferred instances this view reads: those drawn (a tube's colour comes from TubeCache::owners).
+  materialize(drawn);
 
   // Cached groups: content hash over member ids, transforms and templates.
   std::vector<Group*> rebuild;
@@ -622,11 +617,15 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
       std::vector<float> xyzr;
       std::vector<std::uint32_t> index;
       tc.owner.clear();
+      tc.segment_tube.clear();
+      tc.owners.resize(0);
+      tc.owners.resize(tubes.size());
       // Cached with the frame's groups: a camera move does not recompute them.
       parallel_for(tubes.size(), 256, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) tube_points(*tubes[i]);
       });
-      for (Members* m : tubes) {
+      for (std::size_t t = 0; t < tubes.size(); ++t) {
+        const Members* m = tubes[t];
         const std::vector<Vec3>& pts = m->tube_pts;
         const float radius = m->tube_radius;
         std::uint32_t base = static_cast<std::uint32_t>(xyzr.size() / 4);
@@ -634,6 +633,14 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
         for (std::uint32_t i = 0; i + 1 < pts.size(); ++i) {
           index.push_back(base + i);
           tc.owner.push_back(m->runs.front().begin);
+          tc.segment_tube.push_back(static_cast<std::uint32_t>(t));
+        }
+        const Run& first = m->runs.front();
+        if (first.deferred >= 0 && !m->materialized) {
+          const DeferredRun& run = f.deferred[static_cast<std::size_t>(first.deferred)];
+          run.source->write(first.begin - run.begin, 1, tc.owners, t);
+        } else {
+          copy_instance(f, first.begin, tc.owners, t);
         }
       }
       RTCScene sc = rtcNewScene(device);
@@ -690,8 +697,7 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
   stats.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-Vec3 Renderer::Impl::base_colour(std::size_t k, float dist, bool tube) const {
-  const Frame& f = *frame;
+Vec3 Renderer::Impl::base_colour(const Frame& f, std::size_t k, float dist, bool tube) const {
   Vec3 close = molecule_colour(f.subunit[k], f.nucleotide[k]);
   if (const auto& c = lib.templates[f.template_id[k]].colour; c && f.subunit[k] == Subunit::None) close = *c;
   if (f.mt[k] < 0) return close;
@@ -799,7 +805,7 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
           break;
         case EntryKind::Group: q.k = groups[e.index]->owner[rh.hit.primID[l]]; break;
         case EntryKind::Dynamic: q.k = dyn_owner[rh.hit.primID[l]]; break;
-        case EntryKind::Tube: q.k = tube_cache.owner[rh.hit.primID[l]]; break;
+        case EntryKind::Tube: q.k = tube_cache.segment_tube[rh.hit.primID[l]]; break;
       }
       const Vec3& dir = cs[l].dir;
       n = glm::length(n) > 0.0f ? glm::normalize(n) : -dir;
@@ -853,8 +859,9 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
         sum_c[l] += s.background;
         continue;
       }
-      Vec3 base = base_colour(q.k, q.dist, q.tube);
-      const bool lit = highlighted(q.k);
+      const Frame& of = q.tube ? tube_cache.owners : f;
+      Vec3 base = base_colour(of, q.k, q.dist, q.tube);
+      const bool lit = highlighted(of, q.k);
       if (lit) base = glm::mix(base, Vec3(1.0f), s.highlight_whiten);
       float occ = ao ? 1.0f - s.ao_strength * static_cast<float>(q.occluded) / static_cast<float>(s.ao_rays) : 1.0f;
       float diffuse = std::max(0.0f, glm::dot(q.n, light));
