@@ -74,11 +74,9 @@ int main(int argc, char** argv) {
     double t0 = now_s();
     Scene scene = read_scene_file(std::string(TUBULE_SOURCE_DIR "/bench/") + name + ".toml").scene;
     Model model = build_model(scene);
-    fmt::print("DEBUG after build peak {:.0f}\n", peak_rss_mib());
     double t1 = now_s();
     Frame frame = evaluate(model, 0.0, {.defer_assembled = !complete});
     double build = now_s() - t0, evaluate_s = now_s() - t1;
-    fmt::print("DEBUG after evaluate peak {:.0f}\n", peak_rss_mib());
     MoleculeLibrary library = build_library(scene);
     float pad = 0.0f;
     for (const auto& t : library.templates) pad = std::max(pad, t.bounding_radius_nm);

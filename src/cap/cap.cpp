@@ -428,14 +428,10 @@ class DeferredBulk final : public DeferredInstances {
     write_bulk(mt_, f_, first, first + n, out, at, v ? &before_ : nullptr, v ? &after_ : nullptr, h_);
   }
   void positions(std::size_t first, std::size_t n, Vec3* out) const override {
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < n; ++i) {  // assembled(mt, f, m).position, bit for bit
       std::size_t m = first + i;
-      if (mt_.rest_on_demand()) {
-        out[i] = assembled(mt_, f_, m).position;
-      } else {
-        out[i] = Vec3(mt_.px[m], mt_.py[m], mt_.pz[m]);
-        if (!f_.motion.empty()) out[i] += motion_at(f_, mt_, mt_.s_nm[m]);
-      }
+      out[i] = mt_.rest_position(m);
+      if (!f_.motion.empty()) out[i] += motion_at(f_, mt_, mt_.s_of(m));
     }
   }
   std::int32_t microtubule() const override { return mt_.id; }

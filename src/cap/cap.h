@@ -112,6 +112,7 @@ struct CapMicrotubule {
   FiberFrames frames;  // of `fiber`
   bool rest_on_demand() const { return px.empty(); }
   Transform rest(std::size_t m) const;
+  Vec3 rest_position(std::size_t m) const;  // rest(m).position, cheaper when computed
   float s_of(std::size_t m) const;
   // Per row: smallest and largest dimer arc length.
   std::vector<float> row_min_s, row_max_s;
@@ -121,6 +122,11 @@ struct CapMicrotubule {
 inline Transform CapMicrotubule::rest(std::size_t m) const {
   if (!rest_on_demand()) return {Vec3(px[m], py[m], pz[m]), Quat(qw[m], qx[m], qy[m], qz[m])};
   return place_monomer(lattice, fiber, frames, LatticeNoise{}, m / 2, (m & 1) == 0 ? Subunit::Alpha : Subunit::Beta);
+}
+
+inline Vec3 CapMicrotubule::rest_position(std::size_t m) const {
+  if (!rest_on_demand()) return {px[m], py[m], pz[m]};
+  return place_monomer_position(lattice, fiber, frames, m / 2, (m & 1) == 0 ? Subunit::Alpha : Subunit::Beta);
 }
 
 inline float CapMicrotubule::s_of(std::size_t m) const {

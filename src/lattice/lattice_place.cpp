@@ -76,6 +76,12 @@ Transform place_monomer(const MicrotubuleLattice& lattice, const Fiber& fiber, c
   return frame * lattice.monomer_rest(slot, which);
 }
 
+Vec3 place_monomer_position(const MicrotubuleLattice& lattice, const Fiber& fiber, const FiberFrames& frames,
+                            std::size_t slot, Subunit which) {
+  Transform frame = frames.at(fiber, lattice.monomer_s(slot, which));
+  return frame.position + frame.rotation * lattice.monomer_rest(slot, which).position;  // as Transform::operator*
+}
+
 void place_lattice(const MicrotubuleLattice& lattice, const Fiber& fiber, const LatticeNoise& noise, std::int32_t mt,
                    Frame& out, std::size_t first) {
   TUBULE_CHECK_LE(first + 2 * lattice.size(), out.size());

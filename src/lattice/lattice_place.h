@@ -65,5 +65,9 @@ class FiberFrames {
 // The world transform of one monomer of a slot (frames made from `fiber`).
 Transform place_monomer(const MicrotubuleLattice& lattice, const Fiber& fiber, const FiberFrames& frames,
                         const LatticeNoise& noise, std::size_t slot, Subunit which);
+// Its position alone, without lattice noise: the bits of place_monomer(..., LatticeNoise{}, ...).position,
+// without composing the rotation (a deferred frame's bounds need only positions).
+Vec3 place_monomer_position(const MicrotubuleLattice& lattice, const Fiber& fiber, const FiberFrames& frames,
+                            std::size_t slot, Subunit which);
 
 }  // namespace tubule

@@ -283,6 +283,12 @@ struct Renderer::Impl {
     std::vector<Run> runs;
     std::size_t count = 0;  // instances in the runs
     Vec3 lo{1e30f}, hi{-1e30f};
+    // Made in the same pass as the bounds, for tube_points: per bin of kRowsPerBin rows the sum and
+    // count of positions, and the first and second moments of all positions (nm, nm^2).
+    std::array<DVec3, kRowsPerGroup / kRowsPerBin> bin_sum{};
+    std::array<int, kRowsPerGroup / kRowsPerBin> bin_count{};
+    DVec3 sum{0.0};
+    std::array<double, 6> second{};  // xx, yy, zz, xy, xz, yz
     std::uint64_t content = 0;  // hash of ids, transforms and templates (0: not yet computed)
     bool tube_ready = false;    // tube control points and radius computed
     bool materialized = false;  // every deferred run of it written to the frame
@@ -409,12 +415,22 @@ void Renderer::Impl::prepare(const Frame& f) {
     }
   }
   for (Members& m : members) m.materialized = !m.deferred();
+  // One pass over the positions (a deferred run's come from its source): bounds, and what a tube needs.
   parallel_for(members.size(), 64, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       Members& m = members[i];
-      each_position(m, [&](const Vec3& p, int) {
+      const int row0 = static_cast<int>(m.key & 0xffffffffu) * kRowsPerGroup;
+      constexpr int bins = kRowsPerGroup / kRowsPerBin;
+      each_position(m, [&](const Vec3& p, int row) {
         m.lo = glm::min(m.lo, p);
         m.hi = glm::max(m.hi, p);
+        int bin = std::clamp((row - row0) / kRowsPerBin, 0, bins - 1);
+        DVec3 d(p);
+        m.bin_sum[static_cast<std::size_t>(bin)] += d;
+        ++m.bin_count[static_cast<std::size_t>(bin)];
+        m.sum += d;
+        m.second[0] += d.x * d.x, m.second[1] += d.y * d.y, m.second[2] += d.z * d.z;
+        m.second[3] += d.x * d.y, m.second[4] += d.x * d.z, m.second[5] += d.y * d.z;
       });
     }
   });
@@ -481,32 +497,27 @@ std::uint64_t Renderer::Impl::content_hash(Members& m) const {
 }
 
 // Control points through the centroids of runs of kRowsPerBin rings, and the radius: the monomers'
-// mean distance from the axis plus most of a blob.
+// root-mean-square distance from the axis (from the moments of prepare's pass) plus most of a blob.
 void Renderer::Impl::tube_points(Members& m) const {
   if (m.tube_ready) return;
   float blob = 0.0f;
   for (const auto& t : lib.templates) blob = std::max(blob, t.at(Lod::Blob)[0].radius_nm);
-  int row0 = static_cast<int>(m.key & 0xffffffffu) * kRowsPerGroup;
-  constexpr int bins = kRowsPerGroup / kRowsPerBin;
-  DVec3 sum[bins];
-  int cnt[bins] = {};
-  for (auto& v : sum) v = DVec3(0.0);
-  each_position(m, [&](const Vec3& p, int row) {
-    int b = std::clamp((row - row0) / kRowsPerBin, 0, bins - 1);
-    sum[b] += DVec3(p);
-    ++cnt[b];
-  });
   std::vector<Vec3>& pts = m.tube_pts;
   pts.clear();
-  for (int b = 0; b < bins; ++b)
-    if (cnt[b]) pts.push_back(Vec3(sum[b] / static_cast<double>(cnt[b])));
+  for (std::size_t b = 0; b < m.bin_sum.size(); ++b)
+    if (m.bin_count[b]) pts.push_back(Vec3(m.bin_sum[b] / static_cast<double>(m.bin_count[b])));
   Vec3 axis = pts.size() > 1 ? glm::normalize(pts.back() - pts.front() + Vec3(1e-9f)) : Vec3(0, 0, 1);
-  double rsum = 0.0;
-  each_position(m, [&](const Vec3& p, int) {
-    Vec3 d = p - pts.front();
-    rsum += glm::length(d - glm::dot(d, axis) * axis);
-  });
-  m.tube_radius = static_cast<float>(rsum / static_cast<double>(m.count)) + 0.8f * blob;
+  // Mean squared distance from the line through pts.front() along `axis`: E|d|^2 - E(d.a)^2, d = p - p0.
+  const double n = static_cast<double>(m.count);
+  const DVec3 mean = m.sum / n, p0(pts.front()), a(axis);
+  const auto& q = m.second;
+  double pp = (q[0] + q[1] + q[2]) / n;
+  double pa2 = (a.x * a.x * q[0] + a.y * a.y * q[1] + a.z * a.z * q[2] +
+                2.0 * (a.x * a.y * q[3] + a.x * a.z * q[4] + a.y * a.z * q[5])) / n;
+  double dd = pp - 2.0 * glm::dot(p0, mean) + glm::dot(p0, p0);
+  double pa = glm::dot(mean, a), p0a = glm::dot(p0, a);
+  double da2 = pa2 - 2.0 * p0a * pa + p0a * p0a;
+  m.tube_radius = static_cast<float>(std::sqrt(std::max(0.0, dd - da2))) + 0.8f * blob;
   if (pts.size() > 1) {  // extend half a bin at both ends so neighbouring groups meet
     Vec3 step = (pts.back() - pts.front()) / static_cast<float>(pts.size() - 1);
     pts.insert(pts.begin(), pts.front() - 0.5f * step);
