@@ -1,7 +1,8 @@
 // The cap generator's frame evaluation (docs/performance.md, "Dynamics and cap"): the aster-dynamic
 // scene (100 microtubules on 10 um fibers, stochastic histories) evaluated at successive frames, with 1
-// and 2 worker threads; and the worst case of 100 microtubules all 10 um long. Monomer transforms per
-// second are reported as items.
+// and 2 worker threads; and the worst case of 100 microtubules all 10 um long; each written in full and,
+// as the render path does, with the wholly assembled rows deferred (anim/frame.h). Monomer transforms
+// per second are reported as items (a deferred monomer counts as one).
 #include "cap/microtubules.h"
 #include "core/parallel.h"
 #include "model/model.h"
@@ -34,18 +35,19 @@ const CapModel& full_model() {
 void BM_AsterDynamicFrame(benchmark::State& state) {
   ThreadLimit limit(static_cast<int>(state.range(0)));
   const Model& m = aster_model();
+  const EvaluateOptions options{.defer_assembled = state.range(1) != 0};  // range(1) = 1: the render path
   Frame f;
   int frame = 0;
   std::size_t items = 0;
   for (auto _ : state) {
-    evaluate(m, (frame++ % 600) / 30.0, f);
+    evaluate(m, (frame++ % 600) / 30.0, f, options);
     items += f.size();
     benchmark::DoNotOptimize(f.px.data());
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(items));
   state.counters["monomers"] = static_cast<double>(f.size());
 }
-BENCHMARK(BM_AsterDynamicFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_AsterDynamicFrame)->Args({1, 0})->Args({2, 0})->Args({2, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_FullLengthFrame(benchmark::State& state) {
   ThreadLimit limit(static_cast<int>(state.range(0)));
@@ -63,6 +65,27 @@ void BM_FullLengthFrame(benchmark::State& state) {
   state.counters["monomers"] = static_cast<double>(f.size());
 }
 BENCHMARK(BM_FullLengthFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same frame with the wholly assembled rows deferred (EvaluateOptions::defer_assembled, the render
+// path): range(1) = 1 then materializes it all, which must cost what writing it at once does.
+void BM_FullLengthFrameDeferred(benchmark::State& state) {
+  ThreadLimit limit(static_cast<int>(state.range(0)));
+  const bool materialize = state.range(1) != 0;
+  const CapModel& m = full_model();
+  Frame f;
+  int frame = 0;
+  std::size_t items = 0;
+  for (auto _ : state) {
+    f.resize(0);
+    evaluate_cap(m, (frame++ % 600) / 30.0, f, 0.0, true);
+    if (materialize) f.materialize();
+    items += f.size();
+    benchmark::DoNotOptimize(f.px.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(items));
+  state.counters["monomers"] = static_cast<double>(f.size());
+}
+BENCHMARK(BM_FullLengthFrameDeferred)->Args({1, 0})->Args({2, 0})->Args({2, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_FullLengthFrameWithVelocities(benchmark::State& state) {
   const CapModel& m = full_model();

@@ -100,18 +100,29 @@ void Frame::materialize(std::span<const std::pair<std::size_t, std::size_t>> ran
     e = std::min(e, size());
     while (r != deferred.end() && r->begin + r->count <= b) ++r;
     for (auto q = r; q != deferred.end() && q->begin < e; ++q) {
-      std::size_t k = std::max(b, q->begin), end = std::min(e, q->begin + q->count);
-      while (k < end) {
-        if (q->is_written(k)) {
-          ++k;
+      // Bit i of word w: run instance 64 w + i; whole words at a time where they can be.
+      std::size_t i = std::max(b, q->begin) - q->begin, end = std::min(e, q->begin + q->count) - q->begin;
+      auto written = [&](std::size_t j) { return (q->written[j >> 6] >> (j & 63)) & 1u; };
+      while (i < end) {
+        if ((i & 63) == 0 && i + 64 <= end && q->written[i >> 6] == ~0ull) {
+          i += 64;
           continue;
         }
-        std::size_t start = k;
-        while (k < end && !q->is_written(k)) {
-          q->written[(k - q->begin) >> 6] |= 1ull << ((k - q->begin) & 63);
-          ++k;
+        if (written(i)) {
+          ++i;
+          continue;
         }
-        pieces.push_back({&*q, start, k});
+        std::size_t start = i;
+        while (i < end && !written(i)) {
+          if ((i & 63) == 0 && i + 64 <= end && q->written[i >> 6] == 0) {
+            q->written[i >> 6] = ~0ull;
+            i += 64;
+          } else {
+            q->written[i >> 6] |= 1ull << (i & 63);
+            ++i;
+          }
+        }
+        pieces.push_back({&*q, q->begin + start, q->begin + i});
       }
     }
   }
