@@ -274,6 +274,8 @@ void RenderWorker::run() {
         std::int64_t k = st.renderer->pick(pick->first, pick->second, st.applied->width, st.applied->height);
         if (k >= 0 && static_cast<std::size_t>(k) < st.frame.size()) {
           auto i = static_cast<std::size_t>(k);
+          std::pair<std::size_t, std::size_t> one{i, i + 1};
+          st.frame.materialize({&one, 1});  // a tube's instance may still be deferred
           p.instance = k;
           p.position = st.frame.position(i);
           Camera cam = st.applied->camera ? *st.applied->camera : s.scene_camera;

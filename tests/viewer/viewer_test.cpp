@@ -385,5 +385,40 @@ TEST(RenderWorker, PicksTheMoleculeUnderAPixelAndReportsErrorsWithoutDying) {
   ASSERT_TRUE(wait_until([&] { return worker.status().up_to_date() && worker.status().error.empty(); }));
 }
 
+TEST(RenderWorker, PicksAMicrotubuleDrawnAsATube) {
+  // From afar a microtubule is a tube, and its instances are deferred (not written to the frame); a
+  // pick still reports a real instance of it.
+  Scene scene;
+  scene.scene.duration_s = 1.0;
+  MicrotubulesParams mp;
+  mp.fiber_length_um = 4.0;
+  mp.dynamics.source = LengthSource::Keyframes;
+  mp.dynamics.length_um = Param(4.0);
+  mp.lattice.noise_amplitude_nm = 0.0;
+  scene.microtubules = mp;
+  scene.render.spp = 1;
+  RenderWorker worker;
+  ViewRequest req;
+  req.scene = scene;
+  req.width = 80;
+  req.height = 60;
+  req.camera = look_at(Vec3(3000, 0, 2000), Vec3(0, 0, 2000), Vec3(0, 0, 1), 0.5f, 0.0f, 0.0f);
+  worker.submit(req);
+  ASSERT_TRUE(wait_until([&] { return worker.status().up_to_date(); })) << worker.status().error;
+  std::optional<PickInfo> hit;
+  for (int dx = -2; dx <= 2 && !(hit && hit->instance >= 0); ++dx) {
+    worker.request_pick(40 + dx, 30);
+    ASSERT_TRUE(wait_until([&] { return (hit = worker.take_pick()).has_value(); }));
+  }
+  ASSERT_GE(hit->instance, 0);
+  EXPECT_EQ(hit->mt, 0);
+  EXPECT_EQ(hit->phase, Phase::Assembled);
+  EXPECT_TRUE(hit->subunit == Subunit::Alpha || hit->subunit == Subunit::Beta);
+  EXPECT_GE(hit->pf, 0);
+  EXPECT_LT(hit->pf, 13);
+  EXPECT_GE(hit->row, 0);
+  EXPECT_NEAR(hit->distance_nm, 3000.0f, 100.0f);
+}
+
 }  // namespace
 }  // namespace tubule::viewer
