@@ -450,9 +450,13 @@ TEST(Render, DeferredFramesGiveThePixelsOfCompleteOnes) {
       EXPECT_EQ(a.stats().group_spheres, b.stats().group_spheres);
       EXPECT_EQ(a.stats().instanced, b.stats().instanced);
       EXPECT_EQ(a.stats().culled, b.stats().culled);
-      if (cam == &far) EXPECT_GT(a.stats().tube_segments, 0u);
-      if (cam == &mid) EXPECT_GT(a.stats().groups, 0u);
-      if (cam == &close) EXPECT_GT(a.stats().instanced, 0u);
+      if (cam == &far) {
+        EXPECT_GT(a.stats().tube_segments, 0u);
+      } else if (cam == &mid) {
+        EXPECT_GT(a.stats().groups, 0u);
+      } else {
+        EXPECT_GT(a.stats().instanced, 0u);
+      }
       if (std::getenv("TUBULE_WRITE_TEST_IMAGES"))
         write_png(fs::temp_directory_path() / ("deferred-" + std::to_string(view) + ".png"), finish_image(x, s.finish()));
       ++view;

@@ -166,29 +166,6 @@ std::vector<std::pair<std::size_t, std::size_t>> written_pieces(const Frame& f, 
   return out;
 }
 
-void for_each_position(const Frame& f, const std::function<void(std::size_t, std::span<const Vec3>)>& visit) {
-  constexpr std::size_t kBlock = 4096;
-  std::vector<Vec3> buf(kBlock);
-  auto explicit_part = [&](std::size_t b, std::size_t e) {
-    for (std::size_t k = b; k < e; k += kBlock) {
-      std::size_t n = std::min(kBlock, e - k);
-      for (std::size_t i = 0; i < n; ++i) buf[i] = f.position(k + i);
-      visit(k, {buf.data(), n});
-    }
-  };
-  std::size_t k = 0;
-  for (const DeferredRun& r : f.deferred) {
-    explicit_part(k, r.begin);
-    for (std::size_t i = 0; i < r.count; i += kBlock) {
-      std::size_t n = std::min(kBlock, r.count - i);
-      r.source->positions(i, n, buf.data());
-      visit(r.begin + i, {buf.data(), n});
-    }
-    k = r.begin + r.count;
-  }
-  explicit_part(k, f.size());
-}
-
 Frame subset(const Frame& f, std::span<const std::size_t> keep) {
   TUBULE_CHECK(f.complete());
   Frame out;

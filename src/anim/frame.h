@@ -6,7 +6,6 @@
 #include "core/transform.h"
 
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <new>
 #include <span>
@@ -140,10 +139,6 @@ void copy_instance(const Frame& from, std::size_t k, Frame& to, std::size_t i);
 // The frame index ranges [first, second) outside f's deferred runs, in order, cut into pieces of at most
 // max_length instances (for parallel passes over the written instances).
 std::vector<std::pair<std::size_t, std::size_t>> written_pieces(const Frame& f, std::size_t max_length);
-
-// Calls visit(first, positions) for consecutive blocks of f's instances, in order, deferred ones through
-// their source (nothing is written): bounds and framing of a deferred frame. Serial.
-void for_each_position(const Frame& f, const std::function<void(std::size_t, std::span<const Vec3>)>& visit);
 
 // The instances `keep` of f (indices, in that order) as a frame of their own, velocities included
 // when f has them: the selections of `tubule export`. f must be complete, as for append.

@@ -1,5 +1,7 @@
 #include "render/camera.h"
 
+#include "core/parallel.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -9,10 +11,27 @@ Bounds bounds_of(const Frame& f, float pad) {
   Bounds b;
   if (f.deferred.empty()) {
     for (std::size_t k = 0; k < f.size(); ++k) b.lo = glm::min(b.lo, f.position(k)), b.hi = glm::max(b.hi, f.position(k));
-  } else {
-    for_each_position(f, [&](std::size_t, std::span<const Vec3> p) {
-      for (const Vec3& x : p) b.lo = glm::min(b.lo, x), b.hi = glm::max(b.hi, x);
+  } else {  // the written pieces and the deferred runs in parallel (a cell's runs compute their positions)
+    const auto pieces = written_pieces(f, std::size_t{1} << 16);
+    std::vector<Bounds> part(pieces.size() + f.deferred.size());
+    parallel_for(part.size(), 1, [&](std::size_t i0, std::size_t i1) {
+      std::vector<Vec3> buf(4096);
+      for (std::size_t i = i0; i < i1; ++i) {
+        Bounds& p = part[i];
+        if (i < pieces.size()) {
+          for (std::size_t k = pieces[i].first; k < pieces[i].second; ++k)
+            p.lo = glm::min(p.lo, f.position(k)), p.hi = glm::max(p.hi, f.position(k));
+          continue;
+        }
+        const DeferredRun& r = f.deferred[i - pieces.size()];
+        for (std::size_t k = 0; k < r.count; k += buf.size()) {
+          std::size_t n = std::min(buf.size(), r.count - k);
+          r.source->positions(k, n, buf.data());
+          for (std::size_t j = 0; j < n; ++j) p.lo = glm::min(p.lo, buf[j]), p.hi = glm::max(p.hi, buf[j]);
+        }
+      }
     });
+    for (const Bounds& p : part) extend(b, p);
   }
   if (!b.empty()) b.lo -= Vec3(pad), b.hi += Vec3(pad);
   return b;
