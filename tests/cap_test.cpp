@@ -391,6 +391,12 @@ TEST(Cap, DeferredAssembledRowsMaterializeToTheWrittenFrame) {
           }
         EXPECT_FALSE(run.is_written(2));
         EXPECT_FALSE(lazy.complete());
+        // Every piece through ranges: complete, and the runs stay (the renderer indexes them).
+        std::pair<std::size_t, std::size_t> all{0, lazy.size()};
+        lazy.materialize({&all, 1});
+        EXPECT_TRUE(lazy.complete());
+        ASSERT_EQ(lazy.deferred.size(), 1u);
+        expect_same_frames(lazy, eager);
         lazy.materialize();
         EXPECT_TRUE(lazy.complete());
         EXPECT_TRUE(lazy.deferred.empty());

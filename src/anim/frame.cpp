@@ -132,12 +132,13 @@ void Frame::materialize(std::span<const std::pair<std::size_t, std::size_t>> ran
       p.run->source->write(p.begin - p.run->begin, p.end - p.begin, *this, p.begin);
     }
   });
-  if (complete()) deferred.clear();
+  // The runs stay, even when all written: a reader (the renderer) may hold indices into them.
 }
 
 void Frame::materialize() {
   std::pair<std::size_t, std::size_t> all{0, size()};
   materialize({&all, 1});
+  deferred.clear();
 }
 
 void copy_instance(const Frame& from, std::size_t k, Frame& to, std::size_t i) {
@@ -152,7 +153,7 @@ void copy_instance(const Frame& from, std::size_t k, Frame& to, std::size_t i) {
   to.subunit[i] = from.subunit[k];
 }
 
-std::vector<std::pair<std::size_t, std::size_t>> written_pieces(const Frame& f, std::size_t max_length) {
+std::vector<std::pair<std::size_t, std::size_t>> explicit_pieces(const Frame& f, std::size_t max_length) {
   std::vector<std::pair<std::size_t, std::size_t>> out;
   auto add = [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; k += max_length) out.push_back({k, std::min(e, k + max_length)});

@@ -1,6 +1,7 @@
 // A Frame: every instance of a scene at one time, as a structure of arrays (DESIGN.md): transform,
 // template id, phase, nucleotide, velocity and identity (microtubule, protofilament, row, subunit).
-// The model writes it; the renderer and exporters read it.
+// The model writes it; the renderer and exporters read it. The render path may leave stretches of
+// assembled lattice described rather than written (DeferredRun), to be written where they are needed.
 #pragma once
 
 #include "core/transform.h"
@@ -107,8 +108,8 @@ struct Frame {
   std::size_t size() const { return px.size(); }
   // Whether every array of every instance may be read (no unwritten deferred instance).
   bool complete() const;
-  // Writes the deferred instances of frame index ranges [first, second) not yet written (parallel), or
-  // of the whole frame; a frame materialized in full drops its deferred runs.
+  // Writes the deferred instances of frame index ranges [first, second) not yet written (parallel); the
+  // runs stay (readers may hold indices into them). Or writes the whole frame and drops its runs.
   void materialize(std::span<const std::pair<std::size_t, std::size_t>> ranges);
   void materialize();
   // New instances: zero transform and velocity, template 0, free, no nucleotide, identity -1. Both
@@ -136,9 +137,9 @@ struct Frame {
 // `from` must have k written.
 void copy_instance(const Frame& from, std::size_t k, Frame& to, std::size_t i);
 
-// The frame index ranges [first, second) outside f's deferred runs, in order, cut into pieces of at most
-// max_length instances (for parallel passes over the written instances).
-std::vector<std::pair<std::size_t, std::size_t>> written_pieces(const Frame& f, std::size_t max_length);
+// The frame index ranges [first, second) outside f's deferred runs (written by the producer), in order,
+// cut into pieces of at most max_length instances: for parallel passes that treat deferred runs apart.
+std::vector<std::pair<std::size_t, std::size_t>> explicit_pieces(const Frame& f, std::size_t max_length);
 
 // The instances `keep` of f (indices, in that order) as a frame of their own, velocities included
 // when f has them: the selections of `tubule export`. f must be complete, as for append.

@@ -12,7 +12,7 @@ Bounds bounds_of(const Frame& f, float pad) {
   if (f.deferred.empty()) {
     for (std::size_t k = 0; k < f.size(); ++k) b.lo = glm::min(b.lo, f.position(k)), b.hi = glm::max(b.hi, f.position(k));
   } else {  // the written pieces and the deferred runs in parallel (a cell's runs compute their positions)
-    const auto pieces = written_pieces(f, std::size_t{1} << 16);
+    const auto pieces = explicit_pieces(f, std::size_t{1} << 16);
     std::vector<Bounds> part(pieces.size() + f.deferred.size());
     parallel_for(part.size(), 1, [&](std::size_t i0, std::size_t i1) {
       std::vector<Vec3> buf(4096);

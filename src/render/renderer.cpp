@@ -361,7 +361,7 @@ void Renderer::Impl::prepare(const Frame& f) {
     std::vector<std::uint32_t> dynamic;
     bool bad_template = false;
   };
-  const auto pieces = written_pieces(f, std::size_t{1} << 18);
+  const auto pieces = explicit_pieces(f, std::size_t{1} << 18);
   std::vector<Chunk> chunks(pieces.size() + f.deferred.size());
   const auto templates = static_cast<std::uint16_t>(lib.templates.size());
   parallel_for(pieces.size(), 1, [&](std::size_t c0, std::size_t c1) {

@@ -27,7 +27,7 @@ bool Selection::matches(const Frame& f, std::size_t k, int pf_count) const {
 std::vector<int> protofilament_counts(const Frame& f) {
   // Per piece of the frame in parallel, then the largest of the pieces' counts (a maximum: the same
   // result in any order); a deferred run of whole rows has all its microtubule's protofilaments.
-  const auto pieces = written_pieces(f, std::size_t{1} << 18);
+  const auto pieces = explicit_pieces(f, std::size_t{1} << 18);
   std::vector<std::vector<int>> counts(pieces.size() + 1);
   parallel_for(pieces.size(), 1, [&](std::size_t c0, std::size_t c1) {
     for (std::size_t c = c0; c < c1; ++c) {
