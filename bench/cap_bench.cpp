@@ -49,43 +49,29 @@ void BM_AsterDynamicFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_AsterDynamicFrame)->Args({1, 0})->Args({2, 0})->Args({2, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// range(1): 0 written in full; 1 with the wholly assembled rows deferred (EvaluateOptions::
+// defer_assembled, the render path); 2 deferred, then materialized in full, which should cost what
+// writing it at once does.
 void BM_FullLengthFrame(benchmark::State& state) {
   ThreadLimit limit(static_cast<int>(state.range(0)));
+  const auto mode = state.range(1);
   const CapModel& m = full_model();
   Frame f;
   int frame = 0;
   std::size_t items = 0;
   for (auto _ : state) {
     f.resize(0);
-    evaluate_cap(m, (frame++ % 600) / 30.0, f);
+    evaluate_cap(m, (frame++ % 600) / 30.0, f, 0.0, mode != 0);
+    if (mode == 2) f.materialize();
     items += f.size();
     benchmark::DoNotOptimize(f.px.data());
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(items));
   state.counters["monomers"] = static_cast<double>(f.size());
 }
-BENCHMARK(BM_FullLengthFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-
-// The same frame with the wholly assembled rows deferred (EvaluateOptions::defer_assembled, the render
-// path): range(1) = 1 then materializes it all, which must cost what writing it at once does.
-void BM_FullLengthFrameDeferred(benchmark::State& state) {
-  ThreadLimit limit(static_cast<int>(state.range(0)));
-  const bool materialize = state.range(1) != 0;
-  const CapModel& m = full_model();
-  Frame f;
-  int frame = 0;
-  std::size_t items = 0;
-  for (auto _ : state) {
-    f.resize(0);
-    evaluate_cap(m, (frame++ % 600) / 30.0, f, 0.0, true);
-    if (materialize) f.materialize();
-    items += f.size();
-    benchmark::DoNotOptimize(f.px.data());
-  }
-  state.SetItemsProcessed(static_cast<std::int64_t>(items));
-  state.counters["monomers"] = static_cast<double>(f.size());
-}
-BENCHMARK(BM_FullLengthFrameDeferred)->Args({1, 0})->Args({2, 0})->Args({2, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FullLengthFrame)
+    ->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})->Args({2, 2})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_FullLengthFrameWithVelocities(benchmark::State& state) {
   const CapModel& m = full_model();

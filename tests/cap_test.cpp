@@ -284,6 +284,27 @@ TEST(Cap, GtpCapMatchesTheCapLengthAndVanishesWhenShrinking) {
   }
 }
 
+void expect_same_frames(const Frame& a, const Frame& b) {
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.px, b.px);
+  EXPECT_EQ(a.py, b.py);
+  EXPECT_EQ(a.pz, b.pz);
+  EXPECT_EQ(a.qw, b.qw);
+  EXPECT_EQ(a.qx, b.qx);
+  EXPECT_EQ(a.qy, b.qy);
+  EXPECT_EQ(a.qz, b.qz);
+  EXPECT_EQ(a.vx, b.vx);
+  EXPECT_EQ(a.vy, b.vy);
+  EXPECT_EQ(a.vz, b.vz);
+  EXPECT_EQ(a.template_id, b.template_id);
+  EXPECT_EQ(a.phase, b.phase);
+  EXPECT_EQ(a.nucleotide, b.nucleotide);
+  EXPECT_EQ(a.mt, b.mt);
+  EXPECT_EQ(a.pf, b.pf);
+  EXPECT_EQ(a.row, b.row);
+  EXPECT_EQ(a.subunit, b.subunit);
+}
+
 TEST(Cap, RestTransformsComputedOnDemandEqualThePrecomputedOnes) {
   // A straight fiber without lattice noise can keep no per-monomer rest arrays; filling them in must
   // not change a single bit of any frame (with fiber motion and velocities too), so both paths agree.
@@ -310,39 +331,11 @@ TEST(Cap, RestTransformsComputedOnDemandEqualThePrecomputedOnes) {
     Frame a, b;
     evaluate_cap(lazy, t, a, 1.0 / 60.0);
     evaluate_cap(stored, t, b, 1.0 / 60.0);
-    ASSERT_EQ(a.size(), b.size());
-    EXPECT_EQ(a.px, b.px);
-    EXPECT_EQ(a.pz, b.pz);
-    EXPECT_EQ(a.qx, b.qx);
-    EXPECT_EQ(a.qw, b.qw);
-    EXPECT_EQ(a.vy, b.vy);
-    EXPECT_EQ(a.nucleotide, b.nucleotide);
-    EXPECT_EQ(a.phase, b.phase);
+    expect_same_frames(a, b);
   }
   // With lattice noise the rest transforms are precomputed whatever was asked.
   LatticeSpec noisy;
   EXPECT_FALSE(make_model(catastrophe_rescue(), {}, noisy, RestTransforms::ComputeWhereCheap).microtubules[0].rest_on_demand());
-}
-
-void expect_same_frames(const Frame& a, const Frame& b) {
-  ASSERT_EQ(a.size(), b.size());
-  EXPECT_EQ(a.px, b.px);
-  EXPECT_EQ(a.py, b.py);
-  EXPECT_EQ(a.pz, b.pz);
-  EXPECT_EQ(a.qw, b.qw);
-  EXPECT_EQ(a.qx, b.qx);
-  EXPECT_EQ(a.qy, b.qy);
-  EXPECT_EQ(a.qz, b.qz);
-  EXPECT_EQ(a.vx, b.vx);
-  EXPECT_EQ(a.vy, b.vy);
-  EXPECT_EQ(a.vz, b.vz);
-  EXPECT_EQ(a.template_id, b.template_id);
-  EXPECT_EQ(a.phase, b.phase);
-  EXPECT_EQ(a.nucleotide, b.nucleotide);
-  EXPECT_EQ(a.mt, b.mt);
-  EXPECT_EQ(a.pf, b.pf);
-  EXPECT_EQ(a.row, b.row);
-  EXPECT_EQ(a.subunit, b.subunit);
 }
 
 TEST(Cap, DeferredAssembledRowsMaterializeToTheWrittenFrame) {

@@ -310,6 +310,14 @@ TEST(Render, ChainsNotInTheStructureAreAClearError) {
   }
 }
 
+// The finished image of s.spp samples with the renderer's current frame and view.
+std::vector<std::uint8_t> traced(const Renderer& r, const RenderSettings& s) {
+  Accumulator a;
+  a.reset(s.width, s.height);
+  r.add_samples(a, s.spp);
+  return finish_image(a, s.finish()).rgb;
+}
+
 TEST(Render, ACameraMoveGivesTheSameImageAsANewFrame) {
   // set_camera reuses the frame's groups and tube points; the picture must be that of set_frame.
   Frame f = synthetic_microtubule(400, 13);
@@ -322,12 +330,7 @@ TEST(Render, ACameraMoveGivesTheSameImageAsANewFrame) {
     const Camera& cam = view == 0 ? far : near;
     moved.set_camera(cam, s);
     fresh.set_frame(f, cam, s);
-    Accumulator a, b;
-    a.reset(s.width, s.height);
-    b.reset(s.width, s.height);
-    moved.add_samples(a, s.spp);
-    fresh.add_samples(b, s.spp);
-    EXPECT_EQ(finish_image(a, s.finish()).rgb, finish_image(b, s.finish()).rgb);
+    EXPECT_EQ(traced(moved, s), traced(fresh, s));
     EXPECT_EQ(moved.stats().tube_segments, fresh.stats().tube_segments);
     if (view == 0) {
       EXPECT_GT(moved.stats().tube_segments, 0u);
@@ -343,12 +346,7 @@ TEST(Render, TheTubeSceneIsReusedOnlyForTheSameFrameAndTubes) {
   RenderSettings s = small_settings(160, 90, 1);
   Camera far = look_at({9000.0f, 2000.0f, 1500.0f}, {0.0f, 0.0f, 1500.0f}, {0, 0, 1}, 0.6f, 0.0f, 0.0f);
   Camera turned = look_at({9000.0f, 2300.0f, 1500.0f}, {0.0f, 0.0f, 1500.0f}, {0, 0, 1}, 0.6f, 0.0f, 0.0f);
-  auto image = [&](Renderer& r) {
-    Accumulator a;
-    a.reset(s.width, s.height);
-    r.add_samples(a, s.spp);
-    return finish_image(a, s.finish()).rgb;
-  };
+  auto image = [&](const Renderer& r) { return traced(r, s); };
   Renderer r(tubulin_library());
   r.set_frame(f, far, s);
   ASSERT_GT(r.stats().tube_segments, 0u);
@@ -439,12 +437,8 @@ TEST(Render, DeferredFramesGiveThePixelsOfCompleteOnes) {
     for (const Camera* cam : {&far, &mid, &close, &far}) {
       a.set_camera(*cam, s);
       b.set_frame(complete, *cam, s);
-      Accumulator x, y;
-      x.reset(s.width, s.height);
-      y.reset(s.width, s.height);
-      a.add_samples(x, s.spp);
-      b.add_samples(y, s.spp);
-      EXPECT_EQ(finish_image(x, s.finish()).rgb, finish_image(y, s.finish()).rgb);
+      std::vector<std::uint8_t> image = traced(a, s);
+      EXPECT_EQ(image, traced(b, s));
       EXPECT_EQ(a.stats().tube_segments, b.stats().tube_segments);
       EXPECT_EQ(a.stats().groups, b.stats().groups);
       EXPECT_EQ(a.stats().group_spheres, b.stats().group_spheres);
@@ -458,7 +452,7 @@ TEST(Render, DeferredFramesGiveThePixelsOfCompleteOnes) {
         EXPECT_GT(a.stats().instanced, 0u);
       }
       if (std::getenv("TUBULE_WRITE_TEST_IMAGES"))
-        write_png(fs::temp_directory_path() / ("deferred-" + std::to_string(view) + ".png"), finish_image(x, s.finish()));
+        write_png(fs::temp_directory_path() / ("deferred-" + std::to_string(view) + ".png"), {s.width, s.height, image});
       ++view;
     }
     EXPECT_FALSE(deferred.complete()) << "the views drew only part of the lattice closely";

@@ -263,6 +263,20 @@ bool evaluate_monomer(const CapMicrotubule& mt, const MtFrame& f, std::size_t m,
   if (w <= 0.0f) shape = sheet_shape(mt, f, m, v1, dc);
   else if (w >= 1.0f) shape = curl_shape(mt, f, m, v1, dc);
   else shape = mix(sheet_shape(mt, f, m, v1, dc), curl_shape(mt, f, m, v1, dc), w);
+  float a = 0.0f;  // how far the cap monomer is attached to its shape (1: no free motion left)
+  if (i > 0.0f) {
+    float attach = smoothstep01(dd / f.p.join_nm);
+    a = attach;
+    if (w > 0.0f) {
+      float sigma = f.p.cap_nm - dd;
+      float broken = smoothstep01((sigma - f.p.break_nm) / f.p.join_nm);
+      a = attach + (attach * (1.0f - broken) - attach) * w;
+    }
+    if (a >= 1.0f) {  // most of a cap: no need for the free state's noise (most of its time)
+      r = {shape, Phase::Cap};
+      return true;
+    }
+  }
   // v0 near the end: the free motion about the end's shape, fading to the free motion about the slot
   // across the free cloud, so a dimer joins (or leaves) from close by instead of from its distant slot.
   float g = dd > 0.0f ? 1.0f : smoothstep01(1.0f + dd / std::max(1e-3f, f.p.cloud_nm));
@@ -270,13 +284,6 @@ bool evaluate_monomer(const CapMicrotubule& mt, const MtFrame& f, std::size_t m,
   if (i <= 0.0f) {
     r = {v0, Phase::Free};
     return true;
-  }
-  float attach = smoothstep01(dd / f.p.join_nm);
-  float a = attach;
-  if (w > 0.0f) {
-    float sigma = f.p.cap_nm - dd;
-    float broken = smoothstep01((sigma - f.p.break_nm) / f.p.join_nm);
-    a = attach + (attach * (1.0f - broken) - attach) * w;
   }
   r = {mix(v0, shape, a), Phase::Cap};
   return true;

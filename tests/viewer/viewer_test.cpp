@@ -296,6 +296,17 @@ bool wait_until(F&& ok, double seconds = 60.0) {
   return false;
 }
 
+// Picks at (x + dx, y) for dx from -reach to reach until one hits an instance: the last answer, or
+// nothing if the worker did not answer.
+std::optional<PickInfo> pick_near(RenderWorker& worker, int x, int y, int reach) {
+  std::optional<PickInfo> hit;
+  for (int dx = -reach; dx <= reach && !(hit && hit->instance >= 0); ++dx) {
+    worker.request_pick(x + dx, y);
+    if (!wait_until([&] { return (hit = worker.take_pick()).has_value(); })) return std::nullopt;
+  }
+  return hit;
+}
+
 TEST(RenderWorker, RefinesAndRebuildsOnlyWhatAChangeTouches) {
   Scene scene = example_scene();
   scene.render.spp = 3;
@@ -364,11 +375,8 @@ TEST(RenderWorker, PicksTheMoleculeUnderAPixelAndReportsErrorsWithoutDying) {
   req.camera = look_at(Vec3(0, -400, 0), Vec3(0, 0, 0), Vec3(0, 0, 1), 0.5f, 0.0f, 0.0f);
   worker.submit(req);
   ASSERT_TRUE(wait_until([&] { return worker.status().up_to_date(); }));
-  std::optional<PickInfo> hit;
-  for (int dx = -3; dx <= 3 && !(hit && hit->instance >= 0); ++dx) {  // near the centre: the sphere
-    worker.request_pick(40 + dx, 30);
-    ASSERT_TRUE(wait_until([&] { return (hit = worker.take_pick()).has_value(); }));
-  }
+  std::optional<PickInfo> hit = pick_near(worker, 40, 30, 3);  // near the centre: the sphere
+  ASSERT_TRUE(hit);
   EXPECT_GE(hit->instance, 0);
   EXPECT_LT(hit->distance_nm, 400.0f);
   worker.request_pick(0, 0);  // a corner: background
@@ -405,11 +413,8 @@ TEST(RenderWorker, PicksAMicrotubuleDrawnAsATube) {
   req.camera = look_at(Vec3(3000, 0, 2000), Vec3(0, 0, 2000), Vec3(0, 0, 1), 0.5f, 0.0f, 0.0f);
   worker.submit(req);
   ASSERT_TRUE(wait_until([&] { return worker.status().up_to_date(); })) << worker.status().error;
-  std::optional<PickInfo> hit;
-  for (int dx = -2; dx <= 2 && !(hit && hit->instance >= 0); ++dx) {
-    worker.request_pick(40 + dx, 30);
-    ASSERT_TRUE(wait_until([&] { return (hit = worker.take_pick()).has_value(); }));
-  }
+  std::optional<PickInfo> hit = pick_near(worker, 40, 30, 2);
+  ASSERT_TRUE(hit);
   ASSERT_GE(hit->instance, 0);
   EXPECT_EQ(hit->mt, 0);
   EXPECT_EQ(hit->phase, Phase::Assembled);
