@@ -31,8 +31,9 @@
 //
 // Speed: per frame and microtubule L(t), the blend and the Params are evaluated once; the rows wholly
 // more than the cap length behind the tip are copied from precomputed rest transforms (plus the fiber
-// motion, interpolated from a coarse table), and only the cap and the free cloud take the IDTF path.
-// Only free tubulin within free_cloud_length_nm ahead of the tip is instanced.
+// motion, interpolated from a coarse table), or, for the render path, left as a deferred run of the
+// frame that writes them only where they are needed (anim/frame.h); only the cap and the free cloud
+// take the IDTF path. Only free tubulin within free_cloud_length_nm ahead of the tip is instanced.
 //
 // Not modelled: curved (rather than flat) growing sheets and flared growing ends (McIntosh 2018),
 // oligomers and rings released by shrinking ends (Mandelkow 1991), lattice compaction moving with the
@@ -136,8 +137,9 @@ inline float CapMicrotubule::s_of(std::size_t m) const {
 
 // Whether a microtubule keeps its monomers' rest transforms (32 B per monomer; a frame copies them) or,
 // where that is cheap (a straight fiber without lattice noise), computes them each frame: no memory and
-// a faster build, but 2.5-3 times the frame time (docs/performance.md). build_microtubules computes
-// them only for scenes too big to keep them (kKeepRestTransformsUpTo).
+// a faster build, but 2.5-3 times the time of a frame written in full; a deferred frame pays instead in
+// the renderer's pass over positions (cell-300: 0.5 s against 0.28 s; docs/performance.md).
+// build_microtubules computes them only for scenes too big to keep them (kKeepRestTransformsUpTo).
 enum class RestTransforms { Keep, ComputeWhereCheap };
 inline constexpr std::size_t kKeepRestTransformsUpTo = std::size_t{16} << 20;  // monomers, ~512 MB
 
