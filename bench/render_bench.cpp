@@ -113,6 +113,17 @@ int main(int argc, char** argv) {
         set += m - a;
         trace += e - m;
       }
+      // The viewer's first progressive step after a camera move: 1 spp at half the resolution, enlarged.
+      double first_step = 0.0;
+      {
+        ProgressiveRender progressive(renderer, s.width, s.height, 2);
+        for (int i = 0; i < reps; ++i) {
+          double a = now_s();
+          progressive.restart();
+          RgbImage img = progressive.step(s);
+          first_step += now_s() - a;
+        }
+      }
       std::string final_s = "-";
       if (final_frames) {
         RenderSettings f = s;
@@ -134,9 +145,11 @@ int main(int argc, char** argv) {
                  frame.size() / 2, build, peak_rss_mib(), set / reps, trace / reps, reps / (set + trace),
                  st.tube_segments, final_s);
       fmt::print("           ({} instanced, {} groups with {} spheres, {} flattened, {} culled; build_model {:.2f} s, "
-                 "evaluate {:.2f} s, new frame {:.3f} s; {:.1f} % of the frame written)\n",
+                 "evaluate {:.2f} s, new frame {:.3f} s; {:.1f} % of the frame written; viewer's first step (half size) "
+                 "{:.3f} s)\n",
                  st.instanced, st.groups, st.group_spheres, st.flattened_spheres, st.culled, build - evaluate_s,
-                 evaluate_s, new_frame, 100.0 * static_cast<double>(frame.size() - unwritten) / static_cast<double>(frame.size()));
+                 evaluate_s, new_frame, 100.0 * static_cast<double>(frame.size() - unwritten) / static_cast<double>(frame.size()),
+                 first_step / reps);
     }
   }
   return 0;
