@@ -104,7 +104,36 @@ struct MtFrame {
   std::vector<Vec3> motion;  // fiber displacement at s = k * motion_step_nm
   std::size_t bulk_rows = 0;  // rows [0, bulk_rows) are wholly assembled
   std::size_t end_rows = 0;   // rows [end_rows, ...) are wholly beyond the free cloud
+  // The growing sheet per protofilament, in the monomer's rest frame (sheet_shape): the flat sheet's
+  // offset from the slot at the hinge, the bent protofilament direction, and the slot-to-sheet turn.
+  struct SheetPf {
+    Vec3 offset, bent_axis;
+    Quat turn;
+  };
+  std::vector<SheetPf> sheet;
 };
+
+// The sheet of sheet_shape, per protofilament p at this frame's bend. In the slot's frame (x radial,
+// y lateral, z axial): the protofilament turns by -phi_p about z to lie flat at azimuth phi_p from the
+// sheet's centre, sits at u_p along the sheet, and the whole sheet turns by the bend about its hinge
+// line, whose direction (sin phi_p, cos phi_p, 0) the sheet's in-plane offsets lie along.
+std::vector<MtFrame::SheetPf> sheet_of(const LatticeGeometry& g, float spacing_nm, float bend_rad) {
+  std::vector<MtFrame::SheetPf> out(static_cast<std::size_t>(g.protofilaments));
+  const float R = static_cast<float>(g.radius_nm);
+  const float centre = 0.5f * static_cast<float>(g.protofilaments - 1);
+  for (int p = 0; p < g.protofilaments; ++p) {
+    float rel = static_cast<float>(p) - centre;
+    float phi = rel * static_cast<float>(g.twist_rad);
+    float c = std::cos(phi), s = std::sin(phi);
+    float u = rel * (g.twist_rad < 0 ? -1.0f : 1.0f) * spacing_nm;
+    Quat bend = axis_angle(Vec3(s, c, 0.0f), bend_rad);
+    MtFrame::SheetPf& o = out[static_cast<std::size_t>(p)];
+    o.offset = Vec3(R * (c - 1.0f) + u * s, -R * s + u * c, 0.0f);
+    o.bent_axis = bend * Vec3(0.0f, 0.0f, 1.0f);
+    o.turn = bend * axis_angle(Vec3(0.0f, 0.0f, 1.0f), -phi);
+  }
+  return out;
+}
 
 MtFrame prepare(const CapModel& model, const CapMicrotubule& mt, double t) {
   MtFrame f;
@@ -125,6 +154,7 @@ MtFrame prepare(const CapModel& model, const CapMicrotubule& mt, double t) {
                                     : value_noise_1d(splitmix64(mt.key ^ 0xF1A9u), f.p.flap_phase,
                                                      NoiseInterp::Smooth);
   f.bend_rad = f.p.bend_rad + f.p.flap_rad * flap;
+  f.sheet = sheet_of(lat.geometry(), f.p.sheet_spacing_nm, f.bend_rad);
   auto below = [&](const std::vector<float>& v, double x) {  // first row with v[r] >= x
     return static_cast<std::size_t>(std::lower_bound(v.begin(), v.end(), static_cast<float>(x)) - v.begin());
   };
@@ -190,28 +220,14 @@ inline Nucleotide nucleotide_of(const CapMicrotubule& mt, const MtFrame& f, std:
   return beta_nucleotide(d, f.shrinking_end, f.p.hydrolysis, instance_uniform(mt.key, m));
 }
 
-// The growing IDTF's structured position: the flat, bent sheet, zipping into v1 near the hinge.
+// The growing IDTF's structured position: the flat, bent sheet, zipping into v1 near the hinge. With
+// sigma the monomer's arc length past the hinge, in the slot's frame it sits at the sheet offset plus
+// sigma along the bent protofilament (instead of sigma along z), turned by the sheet's turn.
 Transform sheet_shape(const CapMicrotubule& mt, const MtFrame& f, std::size_t m, const Transform& v1, float d_dimer) {
-  const LatticeGeometry& g = mt.lattice.geometry();
-  const float R = static_cast<float>(g.radius_nm);
-  Vec3 T = v1.rotation * Vec3(0, 0, 1), Nr = v1.rotation * Vec3(1, 0, 0), Y = v1.rotation * Vec3(0, 1, 0);
-  // Azimuth of the protofilament from the sheet's centre (the sheet opens at the seam, between
-  // protofilaments N - 1 and 0).
-  float centre = 0.5f * static_cast<float>(g.protofilaments - 1);
-  float rel = static_cast<float>(mt.lattice.pf()[m / 2]) - centre;
-  float phi = rel * static_cast<float>(g.twist_rad);
-  float c = std::cos(phi), s = std::sin(phi);
-  Vec3 nc = c * Nr - s * Y, ec = s * Nr + c * Y;
-  Vec3 axis_point = v1.position - R * Nr;
-  float u = rel * (g.twist_rad < 0 ? -1.0f : 1.0f) * f.p.sheet_spacing_nm;
-  Vec3 flat = axis_point + R * nc + u * ec;
-  Quat q_flat = axis_angle(T, -phi) * v1.rotation;
-  // Bend about the hinge line (through the hinge point, along ec) by the sheet angle, turning +T
-  // towards +nc (outward).
+  const MtFrame::SheetPf& sp = f.sheet[mt.lattice.pf()[m / 2]];
   float sigma = mt.s_of(m) - static_cast<float>(f.tip_nm - f.p.cap_nm);
-  Vec3 hinge = axis_point - sigma * T + R * nc;
-  Quat bend = axis_angle(ec, f.bend_rad);
-  Transform sheet{hinge + bend * (flat - hinge), bend * q_flat};
+  Vec3 local = sp.offset + sigma * (sp.bent_axis - Vec3(0.0f, 0.0f, 1.0f));
+  Transform sheet{v1.position + v1.rotation * local, v1.rotation * sp.turn};
   float zip_start = f.p.cap_nm * (1.0f - f.p.zip_fraction);
   float z = smoothstep01((d_dimer - zip_start) / (f.p.cap_nm - zip_start));
   return mix(sheet, v1, z);
