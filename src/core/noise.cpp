@@ -57,8 +57,21 @@ float value_noise_3d(std::uint64_t key, double x, double y, double z, NoiseInter
 }
 
 Vec3 vector_noise_2d(std::uint64_t key, double x, double y, NoiseInterp interp) {
-  return {value_noise_2d(splitmix64(key ^ 1u), x, y, interp), value_noise_2d(splitmix64(key ^ 2u), x, y, interp),
-          value_noise_2d(splitmix64(key ^ 3u), x, y, interp)};
+  // One hash per lattice point, cut into three 21-bit channels: 8 hashes per vector instead of the 36
+  // of three value_noise_2d (most of the free tubulin's cost in the cap generator).
+  double fx = std::floor(x), fy = std::floor(y);
+  auto ix = static_cast<std::int64_t>(fx);
+  auto iy = static_cast<std::int64_t>(fy);
+  float wx = weight(x - fx, interp), wy = weight(y - fy, interp);
+  auto at = [key](std::int64_t cx, std::int64_t cy) {
+    std::uint64_t h = splitmix64(splitmix64(key ^ static_cast<std::uint64_t>(cx)) ^ static_cast<std::uint64_t>(cy));
+    constexpr float kScale = 2.0f / 2097151.0f;  // 21 bits -> [-1, 1]
+    return Vec3(static_cast<float>(h & 0x1FFFFFu), static_cast<float>((h >> 21) & 0x1FFFFFu),
+                static_cast<float>((h >> 42) & 0x1FFFFFu)) * kScale - Vec3(1.0f);
+  };
+  Vec3 a = glm::mix(at(ix, iy), at(ix + 1, iy), wx);
+  Vec3 b = glm::mix(at(ix, iy + 1), at(ix + 1, iy + 1), wx);
+  return glm::mix(a, b, wy);
 }
 
 Vec3 vector_noise_1d(std::uint64_t key, double x, NoiseInterp interp) {

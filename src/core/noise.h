@@ -36,7 +36,7 @@ struct ValueNoise2D {
   }
 };
 
-// Three independent 2D channels giving a displacement vector.
+// Three independent 2D channels giving a displacement vector (each in [-1, 1], 21 bits per lattice value).
 Vec3 vector_noise_2d(std::uint64_t key, double x, double y, NoiseInterp interp = NoiseInterp::Linear);
 // Three independent 1D channels giving a displacement vector.
 Vec3 vector_noise_1d(std::uint64_t key, double x, NoiseInterp interp = NoiseInterp::Linear);
