@@ -102,7 +102,7 @@ void Frame::materialize(std::span<const std::pair<std::size_t, std::size_t>> ran
     for (auto q = r; q != deferred.end() && q->begin < e; ++q) {
       // Bit i of word w: run instance 64 w + i; whole words at a time where they can be.
       std::size_t i = std::max(b, q->begin) - q->begin, end = std::min(e, q->begin + q->count) - q->begin;
-      auto written = [&](std::size_t j) { return (q->written[j >> 6] >> (j & 63)) & 1u; };
+      auto written = [&](std::size_t j) { return q->is_written(q->begin + j); };
       while (i < end) {
         if ((i & 63) == 0 && i + 64 <= end && q->written[i >> 6] == ~0ull) {
           i += 64;

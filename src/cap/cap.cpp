@@ -191,6 +191,13 @@ inline Transform assembled(const CapMicrotubule& mt, const MtFrame& f, std::size
   return x;
 }
 
+// Its position alone (the same bits), without the rotation a computed rest transform would compose.
+inline Vec3 assembled_position(const CapMicrotubule& mt, const MtFrame& f, std::size_t m) {
+  Vec3 p = mt.rest_position(m);
+  if (!f.motion.empty()) p += motion_at(f, mt, mt.s_of(m));
+  return p;
+}
+
 Quat rotation_from_vector(const Vec3& r) {
   float a = glm::length(r);
   if (a < 1e-9f) return Quat(1, 0, 0, 0);
@@ -451,11 +458,7 @@ class DeferredBulk final : public DeferredInstances {
     write_bulk(mt_, f_, first, first + n, out, at, v ? &before_ : nullptr, v ? &after_ : nullptr, h_);
   }
   void positions(std::size_t first, std::size_t n, Vec3* out) const override {
-    for (std::size_t i = 0; i < n; ++i) {  // assembled(mt, f, m).position, bit for bit
-      std::size_t m = first + i;
-      out[i] = mt_.rest_position(m);
-      if (!f_.motion.empty()) out[i] += motion_at(f_, mt_, mt_.s_of(m));
-    }
+    for (std::size_t i = 0; i < n; ++i) out[i] = assembled_position(mt_, f_, first + i);
   }
   std::int32_t microtubule() const override { return mt_.id; }
   int protofilaments() const override { return mt_.lattice.geometry().protofilaments; }
