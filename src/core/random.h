@@ -35,12 +35,18 @@ enum class Purpose : std::uint32_t {
   Render = 10,      // pixel sampling
 };
 
+// stream_key in two parts, for a loop over many instances of one object (the renderer's pixels): the
+// prefix folds in the seed and the object once.
+constexpr std::uint64_t stream_prefix(std::uint64_t seed, std::uint64_t object) {
+  return splitmix64(splitmix64(seed) ^ object);
+}
+constexpr std::uint64_t stream_key_from(std::uint64_t prefix, std::uint64_t instance, Purpose purpose) {
+  return splitmix64(splitmix64(prefix ^ instance) ^ static_cast<std::uint64_t>(purpose));
+}
+
 constexpr std::uint64_t stream_key(std::uint64_t seed, std::uint64_t object, std::uint64_t instance,
                                    Purpose purpose) {
-  std::uint64_t h = splitmix64(seed);
-  h = splitmix64(h ^ object);
-  h = splitmix64(h ^ instance);
-  return splitmix64(h ^ static_cast<std::uint64_t>(purpose));
+  return stream_key_from(stream_prefix(seed, object), instance, purpose);
 }
 
 // A stream of random numbers: cheap to create, copyable, fully determined by its key.
@@ -52,6 +58,8 @@ class RandomStream {
       : key_(stream_key(seed, object, instance, purpose)) {}
 
   constexpr std::uint64_t next_u64() { return splitmix64(key_ + 0xD1B54A32D192ED03ull * ++counter_); }
+  // Passes over n numbers, as n draws whose values are not needed would.
+  constexpr void skip(std::uint64_t n) { counter_ += n; }
   // Uniform in [0, 1), 53 random bits.
   double uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }

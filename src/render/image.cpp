@@ -56,24 +56,48 @@ void blur(std::vector<float>& img, int w, int h, float radius) {
 
 }  // namespace
 
-float tone(float x, ToneMap m) {
+namespace {
+
+// The curves as templates, so the finishing loop is compiled once per curve with no switch per channel
+// (tone and tone_pixel were about 4 % of a preview frame in perf, 2026-12-16).
+template <ToneMap M>
+float tone_of(float x) {
   x = std::max(0.0f, x);
-  switch (m) {
-    case ToneMap::None: return std::min(1.0f, x);
-    case ToneMap::Reinhard: return x / (1.0f + x);
-    case ToneMap::Filmic:  // ACES filmic curve fitted by Narkowicz (2015)
-      return std::clamp(x * (2.51f * x + 0.03f) / (x * (2.43f * x + 0.59f) + 0.14f), 0.0f, 1.0f);
-  }
+  if constexpr (M == ToneMap::None) return std::min(1.0f, x);
+  if constexpr (M == ToneMap::Reinhard) return x / (1.0f + x);
+  if constexpr (M == ToneMap::Filmic)  // ACES filmic curve fitted by Narkowicz (2015)
+    return std::clamp(x * (2.51f * x + 0.03f) / (x * (2.43f * x + 0.59f) + 0.14f), 0.0f, 1.0f);
   return x;
 }
 
-Vec3 tone_pixel(Vec3 c, ToneMap m) {
+template <ToneMap M>
+Vec3 tone_pixel_of(Vec3 c) {
   c = glm::max(c, Vec3(0.0f));
-  Vec3 each(tone(c.x, m), tone(c.y, m), tone(c.z, m));
+  Vec3 each(tone_of<M>(c.x), tone_of<M>(c.y), tone_of<M>(c.z));
   float peak = std::max({c.x, c.y, c.z});
-  if (m == ToneMap::None || peak <= 1.0f) return each;
-  Vec3 hue = c * (tone(peak, m) / peak);
+  if (M == ToneMap::None || peak <= 1.0f) return each;
+  Vec3 hue = c * (tone_of<M>(peak) / peak);
   return glm::mix(each, hue, smoothstep01(peak - 1.0f));
+}
+
+}  // namespace
+
+float tone(float x, ToneMap m) {
+  switch (m) {
+    case ToneMap::None: return tone_of<ToneMap::None>(x);
+    case ToneMap::Reinhard: return tone_of<ToneMap::Reinhard>(x);
+    case ToneMap::Filmic: return tone_of<ToneMap::Filmic>(x);
+  }
+  return std::max(0.0f, x);
+}
+
+Vec3 tone_pixel(Vec3 c, ToneMap m) {
+  switch (m) {
+    case ToneMap::None: return tone_pixel_of<ToneMap::None>(c);
+    case ToneMap::Reinhard: return tone_pixel_of<ToneMap::Reinhard>(c);
+    case ToneMap::Filmic: return tone_pixel_of<ToneMap::Filmic>(c);
+  }
+  return glm::max(c, Vec3(0.0f));
 }
 
 namespace {
@@ -120,14 +144,33 @@ struct SrgbTable {
   }
 };
 
-std::uint8_t srgb8(float x) {
+const SrgbTable& srgb_table() {
   static const SrgbTable table;
+  return table;
+}
+
+std::uint8_t srgb8(const SrgbTable& table, float x) {
   if (!(x > 0.0f)) return 0;  // also NaN, as std::clamp would not
   if (x >= 1.0f) return 255;
   int k = table.start[static_cast<int>(x * kSrgbSteps)];
   while (x < table.threshold[k]) --k;  // x * steps rounded up into the next step
   while (x >= table.threshold[k + 1]) ++k;
   return static_cast<std::uint8_t>(k);
+}
+
+// Pixels [b, e) of the finished image: average, glow, exposure, curve M, sRGB.
+template <ToneMap M>
+void finish_pixels(const Accumulator& acc, const std::vector<float>& glow, const FinishSettings& s, float inv,
+                   std::size_t b, std::size_t e, std::uint8_t* out) {
+  const SrgbTable& table = srgb_table();
+  const float* colour = acc.colour.data();
+  for (std::size_t p = b; p < e; ++p) {
+    Vec3 x(colour[3 * p], colour[3 * p + 1], colour[3 * p + 2]);
+    x *= inv;
+    if (!glow.empty()) x += s.bloom_strength * Vec3(glow[3 * p], glow[3 * p + 1], glow[3 * p + 2]);
+    Vec3 y = tone_pixel_of<M>(x * s.exposure);
+    for (int c = 0; c < 3; ++c) out[3 * p + static_cast<std::size_t>(c)] = srgb8(table, y[c]);
+  }
 }
 
 }  // namespace
@@ -149,15 +192,10 @@ RgbImage finish_image(const Accumulator& acc, const FinishSettings& s) {
     blur(glow, acc.width, acc.height, s.bloom_radius_px);
   }
   parallel_for(n / 3, 1 << 14, [&](std::size_t b, std::size_t e) {
-    for (std::size_t p = b; p < e; ++p) {
-      Vec3 x;
-      for (int c = 0; c < 3; ++c) {
-        std::size_t i = 3 * p + static_cast<std::size_t>(c);
-        x[c] = acc.colour[i] * inv;
-        if (!glow.empty()) x[c] += s.bloom_strength * glow[i];
-      }
-      Vec3 y = tone_pixel(x * s.exposure, s.tone_map);
-      for (int c = 0; c < 3; ++c) out.rgb[3 * p + static_cast<std::size_t>(c)] = srgb8(y[c]);
+    switch (s.tone_map) {
+      case ToneMap::None: finish_pixels<ToneMap::None>(acc, glow, s, inv, b, e, out.rgb.data()); break;
+      case ToneMap::Reinhard: finish_pixels<ToneMap::Reinhard>(acc, glow, s, inv, b, e, out.rgb.data()); break;
+      case ToneMap::Filmic: finish_pixels<ToneMap::Filmic>(acc, glow, s, inv, b, e, out.rgb.data()); break;
     }
   });
   return out;

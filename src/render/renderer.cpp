@@ -734,12 +734,14 @@ CameraSample camera_sample(const Camera& cam, float tx, float ty, RandomStream& 
   CameraSample c;
   c.dir = glm::normalize(cam.forward + ndc_x * cam.right + ndc_y * cam.up);
   c.org = cam.position;
-  double lu = rng.uniform(), lv = rng.uniform();
   if (cam.aperture_nm > 0.0f) {
+    double lu = rng.uniform(), lv = rng.uniform();
     Vec3 focus = c.org + c.dir * (cam.focus_nm / glm::dot(c.dir, cam.forward));
     float r = cam.aperture_nm * static_cast<float>(std::sqrt(lu)), phi = static_cast<float>(2.0 * kPi * lv);
     c.org += r * (std::cos(phi) * cam.right + std::sin(phi) * cam.up);
     c.dir = glm::normalize(focus - c.org);
+  } else {
+    rng.skip(2);  // the lens sample's place in the stream, so the draws after it do not depend on the lens
   }
   c.time = static_cast<float>(rng.uniform());
   return c;
@@ -763,6 +765,7 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
   std::array<Vec3, kPacket> sum_c, sum_e;
   sum_c.fill(Vec3(0.0f));
   sum_e.fill(Vec3(0.0f));
+  const std::uint64_t pixel_prefix = stream_prefix(s.seed, static_cast<std::uint64_t>(s.frame_index));
   for (int si = first; si < first + count; ++si) {
     std::array<RandomStream, kPacket> rng;
     std::array<CameraSample, kPacket> cs;
@@ -784,8 +787,7 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
         continue;
       }
       const std::uint64_t pixel = y * static_cast<std::size_t>(w) + x0 + static_cast<std::size_t>(l);
-      rng[l] = RandomStream(s.seed, static_cast<std::uint64_t>(s.frame_index),
-                            pixel * 65536u + static_cast<std::uint64_t>(si), Purpose::Render);
+      rng[l] = RandomStream(stream_key_from(pixel_prefix, pixel * 65536u + static_cast<std::uint64_t>(si), Purpose::Render));
       cs[l] = camera_sample(cam, tx, ty, rng[l], x0 + static_cast<std::size_t>(l), y, w, h);
       rh.ray.org_x[l] = cs[l].org.x, rh.ray.org_y[l] = cs[l].org.y, rh.ray.org_z[l] = cs[l].org.z;
       rh.ray.dir_x[l] = cs[l].dir.x, rh.ray.dir_y[l] = cs[l].dir.y, rh.ray.dir_z[l] = cs[l].dir.z;
