@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
           first_step += now_s() - a;
         }
       }
-      std::string final_s = "-";
+      std::string final_s = "-", final_build;
       if (final_frames) {
         RenderSettings f = s;
         f.width = 1920;
@@ -133,6 +133,9 @@ int main(int argc, char** argv) {
         double a = now_s();
         RgbImage img = renderer.render(frame, v.camera, f);
         final_s = fmt::format("{:.2f}", now_s() - a);
+        const RenderStats& fs = renderer.stats();
+        final_build = fmt::format("; final frame's view built in {:.2f} s, {} of {} groups rebuilt, {} spheres in groups",
+                                  fs.build_s, fs.groups_rebuilt, fs.groups, fs.group_spheres);
         write_png(fmt::format("bench-{}-{}.png", name, v.name == "close up" ? "close" : v.name), img);
       }
       const RenderStats& st = renderer.stats();
@@ -146,10 +149,10 @@ int main(int argc, char** argv) {
                  st.tube_segments, final_s);
       fmt::print("           ({} instanced, {} groups with {} spheres, {} flattened, {} culled; build_model {:.2f} s, "
                  "evaluate {:.2f} s, new frame {:.3f} s; {:.1f} % of the frame written; viewer's first step (half size) "
-                 "{:.3f} s)\n",
+                 "{:.3f} s{})\n",
                  st.instanced, st.groups, st.group_spheres, st.flattened_spheres, st.culled, build - evaluate_s,
                  evaluate_s, new_frame, 100.0 * static_cast<double>(frame.size() - unwritten) / static_cast<double>(frame.size()),
-                 first_step / reps);
+                 first_step / reps, final_build);
     }
   }
   return 0;
