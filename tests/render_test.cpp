@@ -341,6 +341,31 @@ TEST(Render, ACameraMoveGivesTheSameImageAsANewFrame) {
   }
 }
 
+TEST(Render, AReusedAccumulatorGivesTheImageOfAFreshOne) {
+  // reset() keeps a same-sized accumulator's sums and the first samples overwrite them (image.h): a
+  // second view traced into it must not show the first, with one sample or several, and a finish
+  // before any sample is black.
+  Frame f = synthetic_microtubule(400, 13);
+  Camera near = look_at({300.0f, 0.0f, 800.0f}, {0.0f, 0.0f, 800.0f}, {0, 0, 1}, 1.2f, 0.0f, 0.0f);
+  Camera side = look_at({0.0f, 260.0f, 1600.0f}, {0.0f, 0.0f, 1600.0f}, {0, 0, 1}, 1.2f, 0.0f, 0.0f);
+  Renderer r(tubulin_library());
+  for (int spp : {1, 3}) {
+    RenderSettings s = small_settings(160, 90, spp);
+    Accumulator reused;
+    r.set_frame(f, near, s);
+    reused.reset(s.width, s.height);
+    r.add_samples(reused, 2);
+    const std::vector<std::uint8_t> first = finish_image(reused, s.finish()).rgb;
+    reused.reset(s.width, s.height);
+    EXPECT_EQ(finish_image(reused, s.finish()).rgb, std::vector<std::uint8_t>(first.size(), 0));
+    r.set_camera(side, s);
+    for (int i = 0; i < spp; ++i) r.add_samples(reused, 1);
+    const std::vector<std::uint8_t> again = finish_image(reused, s.finish()).rgb;
+    EXPECT_NE(again, first);
+    EXPECT_EQ(again, traced(r, s));
+  }
+}
+
 TEST(Render, TheTubeSceneIsReusedOnlyForTheSameFrameAndTubes) {
   Frame f = synthetic_microtubule(400, 13);
   RenderSettings s = small_settings(160, 90, 1);

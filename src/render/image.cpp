@@ -17,8 +17,9 @@ void Accumulator::reset(int w, int h) {
   width = w;
   height = h;
   samples = 0;
-  colour.assign(static_cast<std::size_t>(w) * h * 3, 0.0f);
-  emission.assign(static_cast<std::size_t>(w) * h * 3, 0.0f);
+  const std::size_t n = static_cast<std::size_t>(w) * h * 3;
+  if (colour.size() != n) colour.assign(n, 0.0f);
+  if (emission.size() != n) emission.assign(n, 0.0f);
 }
 
 namespace {
@@ -152,9 +153,13 @@ const SrgbTable& srgb_table() {
 std::uint8_t srgb8(const SrgbTable& table, float x) {
   if (!(x > 0.0f)) return 0;  // also NaN, as std::clamp would not
   if (x >= 1.0f) return 255;
+  // One step down (x * steps rounded up into the next step) or up (a code change within the step) at
+  // most, as the steepest part of the curve (12.92 * 255 / 4096 codes per step) allows; branch-free, as
+  // the branches were mispredicted about half the time. Checked against srgb8_exact for every float
+  // in (0, 1) (2026-12-16).
   int k = table.start[static_cast<int>(x * kSrgbSteps)];
-  while (x < table.threshold[k]) --k;  // x * steps rounded up into the next step
-  while (x >= table.threshold[k + 1]) ++k;
+  k -= x < table.threshold[k];
+  k += x >= table.threshold[k + 1];
   return static_cast<std::uint8_t>(k);
 }
 
@@ -181,7 +186,11 @@ RgbImage finish_image(const Accumulator& acc, const FinishSettings& s) {
   out.height = acc.height;
   std::size_t n = static_cast<std::size_t>(acc.width) * acc.height * 3;
   out.rgb.resize(n);
-  float inv = acc.samples > 0 ? 1.0f / static_cast<float>(acc.samples) : 0.0f;
+  if (acc.samples <= 0) {  // no samples yet (the sums may be a reused frame's): black
+    std::fill(out.rgb.begin(), out.rgb.end(), std::uint8_t{0});
+    return out;
+  }
+  float inv = 1.0f / static_cast<float>(acc.samples);
   std::vector<float> glow;
   // Bloom only when something glows (highlighted instances); else the copy and blur are wasted.
   bool glows = s.bloom && s.bloom_strength > 0.0f &&

@@ -19,6 +19,8 @@ struct Accumulator {
   int samples = 0;                // per pixel, so far
   std::vector<float> colour;      // linear RGB sums, 3 per pixel
   std::vector<float> emission;    // linear RGB sums of highlighted surfaces (bloom source)
+  // Sized w x h, with no samples. A reused accumulator of the same size keeps its old sums: the first
+  // samples added overwrite them (Renderer::add_samples), which saves clearing 12 MB per 960 x 540 frame.
   void reset(int w, int h);
 };
 

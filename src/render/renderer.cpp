@@ -336,8 +336,9 @@ struct Renderer::Impl {
   std::uint64_t content_hash(Members& m) const;
   void tube_points(Members& m) const;
   static constexpr int kPacket = 8;  // rays per Embree packet (rtcIntersect8)
-  void shade_packet(std::size_t x0, std::size_t y, int m, int w, int h, int first, int count, float* colour,
-                    float* emission) const;
+  // overwrite: set the pixels' sums rather than add to them (the accumulator's first samples).
+  void shade_packet(std::size_t x0, std::size_t y, int m, int w, int h, int first, int count, bool overwrite,
+                    float* colour, float* emission) const;
   // Of instance k of f: the frame, or for a tube hit TubeCache::owners.
   Vec3 base_colour(const Frame& f, std::size_t k, float dist, bool tube) const;
   bool highlighted(const Frame& f, std::size_t k) const {
@@ -752,8 +753,8 @@ CameraSample camera_sample(const Camera& cam, float tx, float ty, RandomStream& 
 // packet's hits as packets too (coherent rays traverse the BVH together); every pixel draws from its
 // own stream (seed, frame, pixel * 65536 + sample) in the same order as a ray-at-a-time loop would, so
 // the image does not depend on the packet or thread layout.
-void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, int h, int first, int count, float* colour,
-                                  float* emission) const {
+void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, int h, int first, int count, bool overwrite,
+                                  float* colour, float* emission) const {
   const Frame& f = *frame;
   const Vec3 light = glm::normalize(0.7f * cam.up - 0.45f * cam.right - 0.55f * cam.forward);
   const float ty = std::tan(0.5f * cam.fov_y_rad), tx = ty * static_cast<float>(w) / static_cast<float>(h);
@@ -895,7 +896,10 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
     }
   }
   for (int l = 0; l < m; ++l)
-    for (int i = 0; i < 3; ++i) colour[3 * l + i] += sum_c[l][i], emission[3 * l + i] += sum_e[l][i];
+    for (int i = 0; i < 3; ++i) {
+      if (overwrite) colour[3 * l + i] = sum_c[l][i], emission[3 * l + i] = sum_e[l][i];
+      else colour[3 * l + i] += sum_c[l][i], emission[3 * l + i] += sum_e[l][i];
+    }
 }
 
 Renderer::Renderer(MoleculeLibrary library) : impl_(std::make_unique<Impl>(std::move(library))) {}
@@ -931,12 +935,13 @@ void Renderer::set_frame(Frame& frame, const Camera& camera, const RenderSetting
 void Renderer::add_samples(Accumulator& acc, int count) const {
   TUBULE_CHECK(impl_->top != nullptr);
   int w = acc.width, h = acc.height, first = acc.samples;
+  const bool overwrite = first == 0;  // a reset accumulator may hold an earlier frame's sums (image.h)
   parallel_for(static_cast<std::size_t>(h), 1, [&](std::size_t y0, std::size_t y1) {
     for (std::size_t y = y0; y < y1; ++y)
       for (std::size_t x = 0; x < static_cast<std::size_t>(w); x += Impl::kPacket) {
         std::size_t i = (y * w + x) * 3;
         int m = std::min(Impl::kPacket, w - static_cast<int>(x));
-        impl_->shade_packet(x, y, m, w, h, first, count, &acc.colour[i], &acc.emission[i]);
+        impl_->shade_packet(x, y, m, w, h, first, count, overwrite, &acc.colour[i], &acc.emission[i]);
       }
   });
   acc.samples += count;
