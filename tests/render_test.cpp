@@ -20,6 +20,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace tubule {
@@ -369,6 +370,7 @@ TEST(Render, AReusedAccumulatorGivesTheImageOfAFreshOne) {
 TEST(Render, TheTubeSceneIsReusedOnlyForTheSameFrameAndTubes) {
   Frame f = synthetic_microtubule(400, 13);
   RenderSettings s = small_settings(160, 90, 1);
+  s.tube_min_width_px = 0.0f;  // true widths, so a reused scene gives exactly a fresh one's pixels
   Camera far = look_at({9000.0f, 2000.0f, 1500.0f}, {0.0f, 0.0f, 1500.0f}, {0, 0, 1}, 0.6f, 0.0f, 0.0f);
   Camera turned = look_at({9000.0f, 2300.0f, 1500.0f}, {0.0f, 0.0f, 1500.0f}, {0, 0, 1}, 0.6f, 0.0f, 0.0f);
   auto image = [&](const Renderer& r) { return traced(r, s); };
@@ -391,6 +393,117 @@ TEST(Render, TheTubeSceneIsReusedOnlyForTheSameFrameAndTubes) {
   EXPECT_EQ(moved, image(fresh));
   fresh.set_frame(f, turned, s);
   EXPECT_NE(moved, image(fresh));
+}
+
+// Pixels that differ from the background, and the summed linear difference from it (the light the
+// picture adds), of s.spp samples.
+struct Coverage {
+  int pixels = 0;
+  double light = 0.0;
+  std::set<int> rows;  // image rows with such a pixel
+};
+Coverage coverage_of(const Renderer& r, const RenderSettings& s) {
+  Accumulator a;
+  a.reset(s.width, s.height);
+  r.add_samples(a, s.spp);
+  Coverage c;
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) {
+      double d = 0.0;
+      for (int i = 0; i < 3; ++i) {
+        std::size_t j = (static_cast<std::size_t>(y) * s.width + x) * 3 + i;
+        d += std::abs(a.colour[j] / static_cast<float>(a.samples) - s.background[i]);
+      }
+      if (d > 1e-4) ++c.pixels, c.rows.insert(y);
+      c.light += d;
+    }
+  return c;
+}
+
+TEST(Render, ThinTubesAreDrawnAPixelWideWithTheLightOfTheirTrueWidth) {
+  // A 3.2 um microtubule seen side on from 18 um: its tube is about 0.2 px wide at 160 x 90. At one
+  // sample per pixel the true width hits the tube in few of the rows it spans (dots); drawn 1.5 px wide
+  // it shows in nearly every one. Converged, both add the same light (the coverage weighting).
+  Frame f = synthetic_microtubule(400, 13);
+  Camera far = look_at({18000.0f, 0.0f, 1600.0f}, {0.0f, 0.0f, 1600.0f}, {0, 0, 1}, 0.6f, 0.0f, 0.0f);
+  RenderSettings s = small_settings(160, 90, 1);
+  s.fog = false;
+  Renderer r(tubulin_library());
+  s.tube_min_width_px = 0.0f;
+  r.set_frame(f, far, s);
+  ASSERT_GT(r.stats().tube_segments, 0u);
+  Coverage dots = coverage_of(r, s);
+  s.tube_min_width_px = 1.5f;
+  r.set_frame(f, far, s);
+  Coverage line = coverage_of(r, s);
+  const int span = static_cast<int>(3200.0f / (18000.0f * 2.0f * std::tan(0.3f) / 90.0f));  // rows spanned
+  EXPECT_LT(static_cast<int>(dots.rows.size()), span / 2);
+  EXPECT_GT(static_cast<int>(line.rows.size()), span * 9 / 10);
+  s.spp = 64;
+  s.tube_min_width_px = 0.0f;
+  r.set_frame(f, far, s);
+  double thin = coverage_of(r, s).light;
+  s.tube_min_width_px = 1.5f;
+  r.set_frame(f, far, s);
+  double wide = coverage_of(r, s).light;
+  EXPECT_NEAR(wide / thin, 1.0, 0.1);
+
+  // A fan of 24 microtubules through one point, across the view: in its centre a dozen lines share a
+  // pixel, each ray passing through one after another. The whole adds the light of the true widths
+  // within 10 % (a ray that met a tube again on its way out of it gave 26 % more), the centre within
+  // 20 % (measured 17 % less: lines through one point are not the independent layers the blending
+  // assumes). In cell-300's aster, stopping at the fourth tube doubled the centre's light.
+  Frame fan;
+  for (int i = 0; i < 24; ++i) {
+    Frame one = synthetic_microtubule(400, 13, 2, i);
+    Quat turn = axis_angle(Vec3(1, 0, 0), static_cast<float>(kPi * i / 24.0));
+    for (std::size_t k = 0; k < one.size(); ++k) {
+      Transform x = one.transform(k);
+      Vec3 c(0.0f, 0.0f, 1600.0f);
+      one.set_transform(k, {c + turn * (x.position - c), turn * x.rotation});
+    }
+    append(fan, one);
+  }
+  auto centre_and_all = [&](float min_px) {
+    s.tube_min_width_px = min_px;
+    r.set_frame(fan, far, s);
+    Accumulator a;
+    a.reset(s.width, s.height);
+    r.add_samples(a, s.spp);
+    std::array<double, 2> light{};
+    for (int y = 0; y < s.height; ++y)
+      for (int x = 0; x < s.width; ++x)
+        for (int i = 0; i < 3; ++i) {
+          std::size_t j = (static_cast<std::size_t>(y) * s.width + x) * 3 + i;
+          double d = std::abs(a.colour[j] / static_cast<float>(a.samples) - s.background[i]);
+          light[1] += d;
+          if (std::hypot(x + 0.5 - 0.5 * s.width, y + 0.5 - 0.5 * s.height) < 4.0) light[0] += d;
+        }
+    return light;
+  };
+  s.spp = 64;
+  std::array<double, 2> exact = centre_and_all(0.0f), widened = centre_and_all(1.5f);
+  EXPECT_NEAR(widened[0] / exact[0], 1.0, 0.2);
+  EXPECT_NEAR(widened[1] / exact[1], 1.0, 0.1);
+}
+
+TEST(Render, ThinTubesAreRewidenedWhenTheCameraMovesFar) {
+  // The widening is built for a camera: a small move keeps the tube scene, a zoom out rebuilds it.
+  Frame f = synthetic_microtubule(400, 13);
+  RenderSettings s = small_settings(160, 90, 1);
+  Camera far = look_at({18000.0f, 0.0f, 1600.0f}, {0.0f, 0.0f, 1600.0f}, {0, 0, 1}, 0.6f, 0.0f, 0.0f);
+  Camera nudged = look_at({18000.0f, 900.0f, 1600.0f}, {0.0f, 0.0f, 1600.0f}, {0, 0, 1}, 0.6f, 0.0f, 0.0f);
+  Camera farther = look_at({30000.0f, 0.0f, 1600.0f}, {0.0f, 0.0f, 1600.0f}, {0, 0, 1}, 0.6f, 0.0f, 0.0f);
+  Renderer r(tubulin_library());
+  r.set_frame(f, far, s);
+  ASSERT_TRUE(r.stats().tubes_rebuilt);
+  r.set_camera(nudged, s);
+  EXPECT_FALSE(r.stats().tubes_rebuilt);
+  r.set_camera(farther, s);
+  EXPECT_TRUE(r.stats().tubes_rebuilt);
+  Renderer fresh(tubulin_library());
+  fresh.set_frame(f, farther, s);
+  EXPECT_EQ(traced(r, s), traced(fresh, s));
 }
 
 TEST(Render, AnimationBoundsCoverStartMiddleAndEndOfWhatIsShown) {

@@ -60,6 +60,7 @@ RenderSettings render_settings_at(const Scene& scene, double t, std::int64_t fra
   s.lod.beads_below_px = static_cast<float>(m.lod_beads_below_px);
   s.lod.blob_below_px = static_cast<float>(m.lod_blob_below_px);
   s.tube_below_px = static_cast<float>(m.lod_tube_below_px);
+  s.tube_min_width_px = static_cast<float>(m.tube_min_width_px);
   return s;
 }
 
@@ -117,6 +118,39 @@ void embree_error(void* /*user*/, RTCError code, const char* str) {
   fmt::print(stderr, "embree error {}: {}\n", static_cast<int>(code), str ? str : "");
 }
 
+// The context of every intersection query: a tube hit is rejected when the ray has passed through its
+// microtubule already (RenderSettings::tube_min_width_px), so a ray traced on from a widened tube
+// meets what lies behind it, however long its path inside that tube, and does not meet the tube again
+// on its way out (in a fan of tubes in one plane it would, once per overlap).
+constexpr int kThinLayers = 16;  // the most widened tubes a ray passes through (Renderer::Impl)
+struct Passed {
+  std::array<std::int32_t, kThinLayers> mt;
+  int count = 0;
+};
+struct TubeContext {
+  RTCIntersectContext base;
+  const std::int32_t* segment_mt = nullptr;  // per tube segment: its microtubule (TubeCache)
+  const Passed* passed = nullptr;            // per ray id: the microtubules passed through
+};
+
+void init_context(TubeContext& c) {
+  rtcInitIntersectContext(&c.base);
+  c.segment_mt = nullptr;
+  c.passed = nullptr;
+}
+
+void pass_through_tube(const RTCFilterFunctionNArguments* args) {
+  const auto* c = reinterpret_cast<const TubeContext*>(args->context);
+  if (!c->passed) return;
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    const Passed& p = c->passed[RTCRayN_id(args->ray, args->N, i)];
+    const std::int32_t mt = c->segment_mt[RTCHitN_primID(args->hit, args->N, i)];
+    for (int j = 0; j < p.count; ++j)
+      if (p.mt[static_cast<std::size_t>(j)] == mt) args->valid[i] = 0;
+  }
+}
+
 // 3x4 column-major matrix of a rigid transform, translated by `offset`.
 void transform_matrix(const Frame& f, std::size_t k, Vec3 offset, float* m) {
   glm::mat3 r = glm::mat3_cast(Quat(f.qw[k], f.qx[k], f.qy[k], f.qz[k]));
@@ -149,6 +183,8 @@ Frustum make_frustum(const Camera& cam, float aspect) {
 }
 
 }  // namespace
+
+struct CameraSample;
 
 struct Renderer::Impl {
   RTCDevice device = nullptr;
@@ -313,6 +349,20 @@ struct Renderer::Impl {
     std::vector<std::uint32_t> segment_tube;  // per segment: its tube, an instance of `owners`
     Frame owners;  // per tube, a copy of its first instance, for shading: deferred ones are not written
     std::size_t segments = 0;
+    // Minimum width (RenderSettings::tube_min_width_px): each control point's drawn radius, widened for
+    // the camera the scene was built for, and each tube's true radius; coverage = true / drawn.
+    std::vector<float> drawn_radius;            // per control point
+    std::vector<std::uint32_t> segment_vertex;  // per segment: its first control point
+    std::vector<std::int32_t> segment_mt;       // per segment: its microtubule (or -1 - tube), for pass_through_tube
+    std::vector<float> radius;                  // per tube
+    float min_px = 0.0f, px_angle = 0.0f;       // what the widening was built for: width, pixel angle,
+    Vec3 eye{0.0f};                             // camera position
+    float reach = 0.0f;                         // and distance to the tubes' centre
+    std::vector<Vec3> vertex;                   // per control point
+    // Whether the widths built for still suit `cam` and `s`: the camera moved less than a quarter of
+    // its distance to the tubes and the pixel angle changed by less than 10 %, so a tube drawn 1 px
+    // wide is still about 0.75 to 1.3 px wide.
+    bool widths_fit(const Camera& cam, const RenderSettings& s) const;
   } tube_cache;
 
   void prepare(const Frame& f);
@@ -336,6 +386,20 @@ struct Renderer::Impl {
   std::uint64_t content_hash(Members& m) const;
   void tube_points(Members& m) const;
   static constexpr int kPacket = 8;  // rays per Embree packet (rtcIntersect8)
+  // The colour of a surface point of instance k of `of` (TubeCache::owners for a tube) seen at `dist`
+  // with normal n and ambient occlusion `occ` (1: open): base colour by distance, highlight, ambient
+  // and diffuse light, fog; `glow` gets its bloom emission.
+  Vec3 shade_surface(const Frame& of, std::size_t k, bool tube, Vec3 n, float dist, float occ, Vec3 light,
+                     Vec3& glow) const;
+  // Tubes drawn wider than they are (RenderSettings::tube_min_width_px), met by the packet's rays: each
+  // adds weight * coverage * its colour to over_c (coverage = true / drawn radius), keeps the rest of
+  // the weight for what lies behind and traces the ray on past that microtubule, kThinLayers deep at
+  // most (then the rest is taken to be more of the same). A sub-pixel tube's occlusion is below what its
+  // pixel can show, so these layers have no occlusion ray. Returns whether any ray passed through one.
+  // 16 layers (kThinLayers): the centre of cell-300's aster stacks a dozen 1.5 px lines in a pixel;
+  // with 4, the remaining weight fell on an opaque fifth and doubled its light there (2026-12-16).
+  bool thin_tube_layers(RTCRayHit8& rh, int m, const CameraSample* cs, TubeContext* ctx, Vec3 light,
+                        float* weight, Vec3* over_c, Vec3* over_e) const;
   // overwrite: set the pixels' sums rather than add to them (the accumulator's first samples).
   void shade_packet(std::size_t x0, std::size_t y, int m, int w, int h, int first, int count, bool overwrite,
                     float* colour, float* emission) const;
@@ -529,6 +593,13 @@ void Renderer::Impl::tube_points(Members& m) const {
   m.tube_ready = true;
 }
 
+bool Renderer::Impl::TubeCache::widths_fit(const Camera& cam, const RenderSettings& s) const {
+  if (s.tube_min_width_px != min_px) return false;
+  if (min_px <= 0.0f) return true;  // true widths: nothing depends on the camera
+  float angle = 2.0f * std::tan(0.5f * cam.fov_y_rad) / static_cast<float>(s.height);
+  return std::abs(angle - px_angle) <= 0.1f * px_angle && glm::distance(cam.position, eye) <= 0.25f * reach;
+}
+
 void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& settings) {
   auto start = std::chrono::steady_clock::now();
   const Frame& f = *frame;
@@ -625,23 +696,40 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
     std::vector<std::uint32_t> which(tubes.size());
     for (std::size_t i = 0; i < tubes.size(); ++i) which[i] = static_cast<std::uint32_t>(tubes[i] - members.data());
     TubeCache& tc = tube_cache;
-    if (!tc.scene || tc.frame != prepared || tc.members != which) {
+    if (!tc.scene || tc.frame != prepared || tc.members != which || !tc.widths_fit(cam, s)) {
       std::vector<float> xyzr;
       std::vector<std::uint32_t> index;
       tc.owner.clear();
       tc.segment_tube.clear();
       tc.owners.resize(0);
       tc.owners.resize(tubes.size());
+      tc.drawn_radius.clear();
+      tc.vertex.clear();
+      tc.radius.clear();
       // Cached with the frame's groups: a camera move does not recompute them.
       parallel_for(tubes.size(), 256, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) tube_points(*tubes[i]);
       });
+      tc.min_px = s.tube_min_width_px;
+      tc.px_angle = 2.0f * std::tan(0.5f * cam.fov_y_rad) / static_cast<float>(s.height);
+      tc.eye = cam.position;
+      Vec3 lo(1e30f), hi(-1e30f);
+      for (const Members* m : tubes) lo = glm::min(lo, m->lo), hi = glm::max(hi, m->hi);
+      tc.reach = glm::distance(0.5f * (lo + hi), cam.position);
       for (std::size_t t = 0; t < tubes.size(); ++t) {
         const Members* m = tubes[t];
         const std::vector<Vec3>& pts = m->tube_pts;
         const float radius = m->tube_radius;
+        tc.radius.push_back(radius);
         std::uint32_t base = static_cast<std::uint32_t>(xyzr.size() / 4);
-        for (const Vec3& p : pts) xyzr.insert(xyzr.end(), {p.x, p.y, p.z, radius});
+        for (const Vec3& p : pts) {
+          // Half the minimum width at this point's depth, in nm.
+          float half_width = 0.5f * tc.min_px * tc.px_angle * std::max(0.0f, depth(p));
+          float wide = std::max(radius, half_width);
+          xyzr.insert(xyzr.end(), {p.x, p.y, p.z, wide});
+          tc.drawn_radius.push_back(wide);
+          tc.vertex.push_back(p);
+        }
         for (std::uint32_t i = 0; i + 1 < pts.size(); ++i) {
           index.push_back(base + i);
           tc.owner.push_back(m->runs.front().begin);
@@ -657,6 +745,7 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
       }
       RTCScene sc = rtcNewScene(device);
       RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
+      rtcSetGeometryIntersectFilterFunction(g, pass_through_tube);
       void* vb = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 16, xyzr.size() / 4);
       std::memcpy(vb, xyzr.data(), xyzr.size() * sizeof(float));
       void* ib = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, 4, index.size());
@@ -670,6 +759,12 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
       tc.frame = prepared;
       tc.members = std::move(which);
       tc.segments = index.size();
+      tc.segment_vertex = std::move(index);
+      tc.segment_mt.resize(tc.segment_tube.size());
+      for (std::size_t i = 0; i < tc.segment_tube.size(); ++i) {
+        const std::uint32_t t = tc.segment_tube[i];
+        tc.segment_mt[i] = tc.owners.mt[t] >= 0 ? tc.owners.mt[t] : -1 - static_cast<std::int32_t>(t);
+      }
       stats.tubes_rebuilt = true;
     }
     attach_instance(tc.scene, identity, nullptr, {EntryKind::Tube, 0});
@@ -758,9 +853,9 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
   const Frame& f = *frame;
   const Vec3 light = glm::normalize(0.7f * cam.up - 0.45f * cam.right - 0.55f * cam.forward);
   const float ty = std::tan(0.5f * cam.fov_y_rad), tx = ty * static_cast<float>(w) / static_cast<float>(h);
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  TubeContext ctx;
+  init_context(ctx);
+  ctx.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   RTCIntersectContext ao_ctx;
   rtcInitIntersectContext(&ao_ctx);
   std::array<Vec3, kPacket> sum_c, sum_e;
@@ -794,7 +889,14 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
       rh.ray.dir_x[l] = cs[l].dir.x, rh.ray.dir_y[l] = cs[l].dir.y, rh.ray.dir_z[l] = cs[l].dir.z;
       rh.ray.time[l] = cs[l].time;
     }
-    rtcIntersect8(valid, top, &ctx, &rh);
+    rtcIntersect8(valid, top, &ctx.base, &rh);
+    std::array<float, kPacket> weight;  // of the hit in rh, after the thin tubes passed through
+    std::array<Vec3, kPacket> over_c, over_e;
+    weight.fill(1.0f);
+    over_c.fill(Vec3(0.0f));
+    over_e.fill(Vec3(0.0f));
+    const bool through =
+        thin_tube_layers(rh, m, cs.data(), &ctx, light, weight.data(), over_c.data(), over_e.data());
 
     // Hits: normal, point, instance; AO rays per hit, traced as packets of the lanes' a-th rays.
     struct Hit {
@@ -870,26 +972,17 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
     for (int l = 0; l < m; ++l) {
       const Hit& q = hits[l];
       if (!q.hit) {
-        sum_c[l] += s.background;
+        sum_c[l] += through ? weight[l] * s.background + over_c[l] : s.background;
+        if (through) sum_e[l] += over_e[l];
         continue;
       }
       const Frame& of = q.tube ? tube_cache.owners : f;
-      Vec3 base = base_colour(of, q.k, q.dist, q.tube);
-      const bool lit = highlighted(of, q.k);
-      if (lit) base = glm::mix(base, Vec3(1.0f), s.highlight_whiten);
       float occ = ao ? 1.0f - s.ao_strength * static_cast<float>(q.occluded) / static_cast<float>(s.ao_rays) : 1.0f;
-      float diffuse = std::max(0.0f, glm::dot(q.n, light));
-      Vec3 c = base * (0.30f * occ + 0.85f * diffuse * (0.35f + 0.65f * occ));
-      Vec3 glow(0.0f);
-      if (lit) {
-        glow = base;
-        c += 0.25f * base;
-      }
-      if (s.fog && s.fog_density_per_nm > 0.0f) {
-        float beyond = std::max(0.0f, q.dist - cam.focus_nm - s.fog_start_nm);
-        float keep = std::exp(-s.fog_density_per_nm * beyond);
-        c = glm::mix(s.background, c, keep);
-        glow *= keep;
+      Vec3 glow;
+      Vec3 c = shade_surface(of, q.k, q.tube, q.n, q.dist, occ, light, glow);
+      if (through) {
+        c = weight[l] * c + over_c[l];
+        glow = weight[l] * glow + over_e[l];
       }
       sum_c[l] += c;
       sum_e[l] += glow;
@@ -900,6 +993,107 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
       if (overwrite) colour[3 * l + i] = sum_c[l][i], emission[3 * l + i] = sum_e[l][i];
       else colour[3 * l + i] += sum_c[l][i], emission[3 * l + i] += sum_e[l][i];
     }
+}
+
+Vec3 Renderer::Impl::shade_surface(const Frame& of, std::size_t k, bool tube, Vec3 n, float dist, float occ, Vec3 light,
+                                   Vec3& glow) const {
+  Vec3 base = base_colour(of, k, dist, tube);
+  const bool lit = highlighted(of, k);
+  if (lit) base = glm::mix(base, Vec3(1.0f), s.highlight_whiten);
+  float diffuse = std::max(0.0f, glm::dot(n, light));
+  Vec3 c = base * (0.30f * occ + 0.85f * diffuse * (0.35f + 0.65f * occ));
+  glow = Vec3(0.0f);
+  if (lit) {
+    glow = base;
+    c += 0.25f * base;
+  }
+  if (s.fog && s.fog_density_per_nm > 0.0f) {
+    float beyond = std::max(0.0f, dist - cam.focus_nm - s.fog_start_nm);
+    float keep = std::exp(-s.fog_density_per_nm * beyond);
+    c = glm::mix(s.background, c, keep);
+    glow *= keep;
+  }
+  return c;
+}
+
+bool Renderer::Impl::thin_tube_layers(RTCRayHit8& rh, int m, const CameraSample* cs, TubeContext* ctx, Vec3 light,
+                                      float* weight, Vec3* over_c, Vec3* over_e) const {
+  const TubeCache& tc = tube_cache;
+  if (tc.min_px <= 0.0f || tc.segments == 0) return false;
+  bool any = false;
+  // Per lane (ray id): the microtubules the ray passed through, which later traces pass by
+  // (pass_through_tube); a tube's own joints and the overlapping ends of its neighbouring tubes so
+  // count once, as the union of true widths would.
+  std::array<Passed, kPacket> passed;
+  ctx->segment_mt = tc.segment_mt.data();
+  ctx->passed = passed.data();
+  for (int layer = 0;; ++layer) {
+    alignas(32) int again[kPacket];
+    bool more = false;
+    for (int l = 0; l < kPacket; ++l) {
+      again[l] = 0;
+      if (l >= m || rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) continue;
+      if (entries[rh.hit.instID[0][l]].kind != EntryKind::Tube) continue;
+      const std::uint32_t seg = rh.hit.primID[l], v = tc.segment_vertex[seg], t = tc.segment_tube[seg];
+      const float drawn = tc.drawn_radius[v] + rh.hit.u[l] * (tc.drawn_radius[v + 1] - tc.drawn_radius[v]);
+      const float coverage = tc.radius[t] / drawn;
+      if (coverage >= 1.0f) continue;  // drawn at its true width: a surface like any other
+      const Vec3 dir = cs[l].dir;
+      const float dist = rh.ray.tfar[l];
+      Vec3 n(rh.hit.Ng_x[l], rh.hit.Ng_y[l], rh.hit.Ng_z[l]);
+      n = glm::length(n) > 0.0f ? glm::normalize(n) : -dir;
+      if (glm::dot(n, dir) > 0.0f) n = -n;
+      Vec3 glow;
+      Vec3 c = shade_surface(tc.owners, t, true, n, dist, 1.0f, light, glow);
+      over_c[l] += weight[l] * coverage * c;
+      over_e[l] += weight[l] * coverage * glow;
+      weight[l] *= 1.0f - coverage;
+      any = true;
+      rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;  // a miss, unless traced on
+      rh.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
+      rh.ray.tfar[l] = std::numeric_limits<float>::infinity();
+      if (layer + 1 >= kThinLayers) {
+        // As deep as it goes: the rest of the pixel is taken to be more of the same (the layers' mean)
+        // rather than background.
+        float f = weight[l] / (1.0f - weight[l]);
+        over_c[l] += f * over_c[l];
+        over_e[l] += f * over_e[l];
+        weight[l] = 0.0f;
+        continue;
+      }
+      rh.ray.tnear[l] = dist;  // on from the hit, past the rest of this microtubule
+      Passed& p = passed[static_cast<std::size_t>(rh.ray.id[l])];
+      p.mt[static_cast<std::size_t>(p.count++)] = tc.segment_mt[seg];
+      again[l] = -1;
+      more = true;
+    }
+    if (!more) break;
+    // Ray by ray: few of a packet's rays go on, and a packet traverses as much for one as for eight.
+    for (int l = 0; l < m; ++l) {
+      if (!again[l]) continue;
+      RTCRayHit one;
+      one.ray.org_x = rh.ray.org_x[l], one.ray.org_y = rh.ray.org_y[l], one.ray.org_z = rh.ray.org_z[l];
+      one.ray.dir_x = rh.ray.dir_x[l], one.ray.dir_y = rh.ray.dir_y[l], one.ray.dir_z = rh.ray.dir_z[l];
+      one.ray.tnear = rh.ray.tnear[l];
+      one.ray.tfar = rh.ray.tfar[l];
+      one.ray.time = rh.ray.time[l];
+      one.ray.mask = rh.ray.mask[l];
+      one.ray.id = rh.ray.id[l];
+      one.ray.flags = 0;
+      one.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      one.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      rtcIntersect1(top, &ctx->base, &one);
+      rh.ray.tfar[l] = one.ray.tfar;
+      rh.hit.geomID[l] = one.hit.geomID;
+      rh.hit.instID[0][l] = one.hit.instID[0];
+      rh.hit.primID[l] = one.hit.primID;
+      rh.hit.u[l] = one.hit.u;
+      rh.hit.v[l] = one.hit.v;
+      rh.hit.Ng_x[l] = one.hit.Ng_x, rh.hit.Ng_y[l] = one.hit.Ng_y, rh.hit.Ng_z[l] = one.hit.Ng_z;
+    }
+  }
+  ctx->passed = nullptr;
+  return any;
 }
 
 Renderer::Renderer(MoleculeLibrary library) : impl_(std::make_unique<Impl>(std::move(library))) {}
@@ -972,8 +1166,8 @@ std::int64_t Renderer::pick(int x, int y, int width, int height) const {
   float ndc_x = (2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(width) - 1.0f) * tx;
   float ndc_y = (1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(height)) * ty;
   Vec3 dir = glm::normalize(cam.forward + ndc_x * cam.right + ndc_y * cam.up);
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
+  TubeContext ctx;
+  init_context(ctx);
   RTCRayHit rh;
   rh.ray.org_x = cam.position.x, rh.ray.org_y = cam.position.y, rh.ray.org_z = cam.position.z;
   rh.ray.dir_x = dir.x, rh.ray.dir_y = dir.y, rh.ray.dir_z = dir.z;
@@ -985,7 +1179,7 @@ std::int64_t Renderer::pick(int x, int y, int width, int height) const {
   rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(impl_->top, &ctx, &rh);
+  rtcIntersect1(impl_->top, &ctx.base, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return -1;
   const Entry& e = impl_->entries[rh.hit.instID[0]];
   std::int64_t k = -1;

@@ -46,6 +46,11 @@ struct RenderSettings {
   ToneMap tone_map = ToneMap::Filmic;
   LodThresholds lod;
   float tube_below_px = 1.5f;
+  // Tubes thinner than this on screen are drawn this wide and shaded with the share of the pixel their
+  // true width covers, blended over what lies behind (RenderMan's minimum curve width); 0: true width.
+  // 1.5 px: a line at least this wide leaves a row of jittered 1-sample pixels unhit only rarely (at
+  // 2 px never), where a 0.2 px tube is hit in one row of five.
+  float tube_min_width_px = 1.5f;
   FinishSettings finish() const;
 };
 

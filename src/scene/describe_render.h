@@ -30,6 +30,11 @@ void describe(V& v, MoleculeParams& p) {
   v.field({"lod_blob_below_px", "px", "below this: one blob per molecule", 0, 1e5}, p.lod_blob_below_px);
   v.field({"lod_tube_below_px", "px", "below this, assembled microtubule stretches are drawn as a tube", 0, 1e5},
           p.lod_tube_below_px);
+  v.field({"tube_min_width_px", "px",
+           "tubes thinner than this on screen are drawn this wide, their shading weighted by the share their true "
+           "width covers, so that one sample per pixel shows lines rather than dots; 0 draws the true width",
+           0, 64},
+          p.tube_min_width_px);
 }
 
 template <class V>

@@ -26,6 +26,7 @@ struct MoleculeParams {
   double lod_beads_below_px = 20.0;     // one bead per residue above this
   double lod_blob_below_px = 5.0;       // a few tens of beads above this, one blob below
   double lod_tube_below_px = 1.5;       // assembled microtubule stretches drawn as a tube below this
+  double tube_min_width_px = 1.5;       // thinner tubes drawn this wide, weighted by their coverage
   bool operator==(const MoleculeParams&) const = default;
 };
 
