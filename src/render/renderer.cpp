@@ -118,36 +118,84 @@ void embree_error(void* /*user*/, RTCError code, const char* str) {
   fmt::print(stderr, "embree error {}: {}\n", static_cast<int>(code), str ? str : "");
 }
 
-// The context of every intersection query: a tube hit is rejected when the ray has passed through its
-// microtubule already (RenderSettings::tube_min_width_px), so a ray traced on from a widened tube
-// meets what lies behind it, however long its path inside that tube, and does not meet the tube again
-// on its way out (in a fan of tubes in one plane it would, once per overlap).
-constexpr int kThinLayers = 16;  // the most widened tubes a ray passes through (Renderer::Impl)
-struct Passed {
-  std::array<std::int32_t, kThinLayers> mt;
-  int count = 0;
+// A widened tube's hit as the intersection filter records it (RenderSettings::tube_min_width_px).
+constexpr int kThinLayers = 16;  // the most widened tubes one ray blends (Renderer::Impl::blend_thin_tubes)
+struct ThinHit {
+  float t, u;
+  std::uint32_t segment;
+  std::int32_t mt;  // its microtubule: a ray meets one tube's short, overlapping segments many times
+  Vec3 ng;
 };
+// The nearest hit of each microtubule met, kThinLayers microtubules at most (the nearest).
+struct ThinHits {
+  std::array<ThinHit, kThinLayers> hit;
+  int count = 0;
+  bool overflow = false;  // more microtubules were met than kept
+  void add(const ThinHit& h) {
+    auto last = hit.begin() + count;
+    auto same = std::find_if(hit.begin(), last, [&](const ThinHit& x) { return x.mt == h.mt; });
+    if (same != last) {
+      if (h.t < same->t) *same = h;
+      return;
+    }
+    if (count < kThinLayers) {
+      *last = h;
+      ++count;
+      return;
+    }
+    overflow = true;
+    auto far = std::max_element(hit.begin(), hit.end(), [](const ThinHit& a, const ThinHit& b) { return a.t < b.t; });
+    if (h.t < far->t) *far = h;
+  }
+};
+
+// Widened tubes for the filters: drawn radius per control point, first control point per segment, true
+// radius per tube, tube and microtubule per segment (TubeCache).
+struct ThinTubes {
+  const float* drawn_radius;
+  const std::uint32_t* segment_vertex;
+  const float* radius;
+  const std::uint32_t* segment_tube;
+  const std::int32_t* segment_mt;
+  float coverage(std::uint32_t seg, float u) const {
+    const std::uint32_t v = segment_vertex[seg];
+    return radius[segment_tube[seg]] / (drawn_radius[v] + u * (drawn_radius[v + 1] - drawn_radius[v]));
+  }
+};
+
+// The context of the renderer's queries. With `tubes` set, a hit on a tube drawn wider than it is goes to
+// `collect` (per ray id) and is rejected, so one traversal finds every such tube in front of the
+// nearest opaque hit; without `collect` (occlusion rays) it is just rejected: a sub-pixel tube's
+// occlusion is below what a pixel shows, and its widened body would shadow its neighbours. Without
+// `tubes` (pick), widened tubes are solid.
 struct TubeContext {
   RTCIntersectContext base;
-  const std::int32_t* segment_mt = nullptr;  // per tube segment: its microtubule (TubeCache)
-  const Passed* passed = nullptr;            // per ray id: the microtubules passed through
+  const ThinTubes* tubes = nullptr;
+  ThinHits* collect = nullptr;
 };
 
-void init_context(TubeContext& c) {
+void init_context(TubeContext& c, const ThinTubes* tubes, ThinHits* collect) {
   rtcInitIntersectContext(&c.base);
-  c.segment_mt = nullptr;
-  c.passed = nullptr;
+  c.tubes = tubes;
+  c.collect = collect;
 }
 
-void pass_through_tube(const RTCFilterFunctionNArguments* args) {
+void thin_tube_filter(const RTCFilterFunctionNArguments* args) {
   const auto* c = reinterpret_cast<const TubeContext*>(args->context);
-  if (!c->passed) return;
+  if (!c->tubes) return;
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] == 0) continue;
-    const Passed& p = c->passed[RTCRayN_id(args->ray, args->N, i)];
-    const std::int32_t mt = c->segment_mt[RTCHitN_primID(args->hit, args->N, i)];
-    for (int j = 0; j < p.count; ++j)
-      if (p.mt[static_cast<std::size_t>(j)] == mt) args->valid[i] = 0;
+    const std::uint32_t seg = RTCHitN_primID(args->hit, args->N, i);
+    const float u = RTCHitN_u(args->hit, args->N, i);
+    if (c->tubes->coverage(seg, u) >= 1.0f) continue;  // drawn at its true width: opaque
+    if (c->collect) {
+      // Embree sets tfar to the candidate's distance and restores it when the hit is rejected.
+      c->collect[RTCRayN_id(args->ray, args->N, i)].add(
+          {RTCRayN_tfar(args->ray, args->N, i), u, seg, c->tubes->segment_mt[seg],
+           Vec3(RTCHitN_Ng_x(args->hit, args->N, i), RTCHitN_Ng_y(args->hit, args->N, i),
+                RTCHitN_Ng_z(args->hit, args->N, i))});
+    }
+    args->valid[i] = 0;
   }
 }
 
@@ -353,7 +401,7 @@ struct Renderer::Impl {
     // the camera the scene was built for, and each tube's true radius; coverage = true / drawn.
     std::vector<float> drawn_radius;            // per control point
     std::vector<std::uint32_t> segment_vertex;  // per segment: its first control point
-    std::vector<std::int32_t> segment_mt;       // per segment: its microtubule (or -1 - tube), for pass_through_tube
+    std::vector<std::int32_t> segment_mt;       // per segment: its microtubule (-1 - tube when none)
     std::vector<float> radius;                  // per tube
     float min_px = 0.0f, px_angle = 0.0f;       // what the widening was built for: width, pixel angle,
     Vec3 eye{0.0f};                             // camera position
@@ -391,15 +439,17 @@ struct Renderer::Impl {
   // and diffuse light, fog; `glow` gets its bloom emission.
   Vec3 shade_surface(const Frame& of, std::size_t k, bool tube, Vec3 n, float dist, float occ, Vec3 light,
                      Vec3& glow) const;
-  // Tubes drawn wider than they are (RenderSettings::tube_min_width_px), met by the packet's rays: each
-  // adds weight * coverage * its colour to over_c (coverage = true / drawn radius), keeps the rest of
-  // the weight for what lies behind and traces the ray on past that microtubule, kThinLayers deep at
-  // most (then the rest is taken to be more of the same). A sub-pixel tube's occlusion is below what its
-  // pixel can show, so these layers have no occlusion ray. Returns whether any ray passed through one.
-  // 16 layers (kThinLayers): the centre of cell-300's aster stacks a dozen 1.5 px lines in a pixel;
-  // with 4, the remaining weight fell on an opaque fifth and doubled its light there (2026-12-16).
-  bool thin_tube_layers(RTCRayHit8& rh, int m, const CameraSample* cs, TubeContext* ctx, Vec3 light,
-                        float* weight, Vec3* over_c, Vec3* over_e) const;
+  // The tubes drawn wider than they are (RenderSettings::tube_min_width_px) that the packet's rays met
+  // in front of their opaque hits (collected by thin_tube_filter), blended front to back, one per
+  // microtubule (its tubes' overlapping ends and a ray's way out count once, as the union of true
+  // widths would): each adds weight * coverage * its colour to over_c (coverage = true / drawn radius)
+  // and leaves weight * (1 - coverage) to what lies behind. A sub-pixel tube's occlusion is below what
+  // its pixel can show, so these have no occlusion ray. kThinLayers at most: the centre of cell-300's
+  // aster stacks a dozen 1.5 px lines in a pixel; beyond them the rest is taken to be more of the same
+  // (with 4 and an opaque fifth, that centre had twice its light, 2026-12-16). Returns whether any ray
+  // met one.
+  bool blend_thin_tubes(const RTCRayHit8& rh, int m, const CameraSample* cs, std::array<ThinHits, kPacket>& met,
+                        Vec3 light, float* weight, Vec3* over_c, Vec3* over_e) const;
   // overwrite: set the pixels' sums rather than add to them (the accumulator's first samples).
   void shade_packet(std::size_t x0, std::size_t y, int m, int w, int h, int first, int count, bool overwrite,
                     float* colour, float* emission) const;
@@ -745,7 +795,8 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
       }
       RTCScene sc = rtcNewScene(device);
       RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
-      rtcSetGeometryIntersectFilterFunction(g, pass_through_tube);
+      rtcSetGeometryIntersectFilterFunction(g, thin_tube_filter);
+      rtcSetGeometryOccludedFilterFunction(g, thin_tube_filter);
       void* vb = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 16, xyzr.size() / 4);
       std::memcpy(vb, xyzr.data(), xyzr.size() * sizeof(float));
       void* ib = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, 4, index.size());
@@ -853,11 +904,15 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
   const Frame& f = *frame;
   const Vec3 light = glm::normalize(0.7f * cam.up - 0.45f * cam.right - 0.55f * cam.forward);
   const float ty = std::tan(0.5f * cam.fov_y_rad), tx = ty * static_cast<float>(w) / static_cast<float>(h);
-  TubeContext ctx;
-  init_context(ctx);
+  const TubeCache& tc = tube_cache;
+  const bool widened = tc.min_px > 0.0f && tc.segments > 0;
+  const ThinTubes thin{tc.drawn_radius.data(), tc.segment_vertex.data(), tc.radius.data(), tc.segment_tube.data(),
+                       tc.segment_mt.data()};
+  std::array<ThinHits, kPacket> met;
+  TubeContext ctx, ao_ctx;
+  init_context(ctx, widened ? &thin : nullptr, met.data());
   ctx.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  RTCIntersectContext ao_ctx;
-  rtcInitIntersectContext(&ao_ctx);
+  init_context(ao_ctx, widened ? &thin : nullptr, nullptr);
   std::array<Vec3, kPacket> sum_c, sum_e;
   sum_c.fill(Vec3(0.0f));
   sum_e.fill(Vec3(0.0f));
@@ -889,14 +944,15 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
       rh.ray.dir_x[l] = cs[l].dir.x, rh.ray.dir_y[l] = cs[l].dir.y, rh.ray.dir_z[l] = cs[l].dir.z;
       rh.ray.time[l] = cs[l].time;
     }
+    for (ThinHits& t : met) t.count = 0, t.overflow = false;
     rtcIntersect8(valid, top, &ctx.base, &rh);
-    std::array<float, kPacket> weight;  // of the hit in rh, after the thin tubes passed through
+    std::array<float, kPacket> weight;  // of the hit in rh, behind the widened tubes in front of it
     std::array<Vec3, kPacket> over_c, over_e;
     weight.fill(1.0f);
     over_c.fill(Vec3(0.0f));
     over_e.fill(Vec3(0.0f));
     const bool through =
-        thin_tube_layers(rh, m, cs.data(), &ctx, light, weight.data(), over_c.data(), over_e.data());
+        widened && blend_thin_tubes(rh, m, cs.data(), met, light, weight.data(), over_c.data(), over_e.data());
 
     // Hits: normal, point, instance; AO rays per hit, traced as packets of the lanes' a-th rays.
     struct Hit {
@@ -965,7 +1021,7 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
         ray.time[l] = cs[l].time;
       }
       if (!any) break;
-      rtcOccluded8(ao_valid, top, &ao_ctx, &ray);
+      rtcOccluded8(ao_valid, top, &ao_ctx.base, &ray);
       for (int l = 0; l < m; ++l)
         if (hits[l].hit && ray.tfar[l] < 0.0f) ++hits[l].occluded;
     }
@@ -1016,83 +1072,40 @@ Vec3 Renderer::Impl::shade_surface(const Frame& of, std::size_t k, bool tube, Ve
   return c;
 }
 
-bool Renderer::Impl::thin_tube_layers(RTCRayHit8& rh, int m, const CameraSample* cs, TubeContext* ctx, Vec3 light,
-                                      float* weight, Vec3* over_c, Vec3* over_e) const {
+bool Renderer::Impl::blend_thin_tubes(const RTCRayHit8& rh, int m, const CameraSample* cs,
+                                      std::array<ThinHits, kPacket>& met, Vec3 light, float* weight, Vec3* over_c,
+                                      Vec3* over_e) const {
   const TubeCache& tc = tube_cache;
-  if (tc.min_px <= 0.0f || tc.segments == 0) return false;
   bool any = false;
-  // Per lane (ray id): the microtubules the ray passed through, which later traces pass by
-  // (pass_through_tube); a tube's own joints and the overlapping ends of its neighbouring tubes so
-  // count once, as the union of true widths would.
-  std::array<Passed, kPacket> passed;
-  ctx->segment_mt = tc.segment_mt.data();
-  ctx->passed = passed.data();
-  for (int layer = 0;; ++layer) {
-    alignas(32) int again[kPacket];
-    bool more = false;
-    for (int l = 0; l < kPacket; ++l) {
-      again[l] = 0;
-      if (l >= m || rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) continue;
-      if (entries[rh.hit.instID[0][l]].kind != EntryKind::Tube) continue;
-      const std::uint32_t seg = rh.hit.primID[l], v = tc.segment_vertex[seg], t = tc.segment_tube[seg];
-      const float drawn = tc.drawn_radius[v] + rh.hit.u[l] * (tc.drawn_radius[v + 1] - tc.drawn_radius[v]);
-      const float coverage = tc.radius[t] / drawn;
-      if (coverage >= 1.0f) continue;  // drawn at its true width: a surface like any other
-      const Vec3 dir = cs[l].dir;
-      const float dist = rh.ray.tfar[l];
-      Vec3 n(rh.hit.Ng_x[l], rh.hit.Ng_y[l], rh.hit.Ng_z[l]);
-      n = glm::length(n) > 0.0f ? glm::normalize(n) : -dir;
+  for (int l = 0; l < m; ++l) {
+    ThinHits& h = met[static_cast<std::size_t>(l)];
+    if (h.count == 0) continue;
+    const float opaque = rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID ? rh.ray.tfar[l] : std::numeric_limits<float>::infinity();
+    auto end = std::remove_if(h.hit.begin(), h.hit.begin() + h.count, [&](const ThinHit& x) { return x.t >= opaque; });
+    std::sort(h.hit.begin(), end, [](const ThinHit& a, const ThinHit& b) { return a.t < b.t; });
+    const Vec3 dir = cs[l].dir;
+    for (auto it = h.hit.begin(); it != end; ++it) {
+      const std::uint32_t t = tc.segment_tube[it->segment];
+      const std::uint32_t v = tc.segment_vertex[it->segment];
+      const float coverage = tc.radius[t] / (tc.drawn_radius[v] + it->u * (tc.drawn_radius[v + 1] - tc.drawn_radius[v]));
+      Vec3 n = glm::length(it->ng) > 0.0f ? glm::normalize(it->ng) : -dir;
       if (glm::dot(n, dir) > 0.0f) n = -n;
       Vec3 glow;
-      Vec3 c = shade_surface(tc.owners, t, true, n, dist, 1.0f, light, glow);
+      Vec3 c = shade_surface(tc.owners, t, true, n, it->t, 1.0f, light, glow);
       over_c[l] += weight[l] * coverage * c;
       over_e[l] += weight[l] * coverage * glow;
       weight[l] *= 1.0f - coverage;
       any = true;
-      rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;  // a miss, unless traced on
-      rh.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
-      rh.ray.tfar[l] = std::numeric_limits<float>::infinity();
-      if (layer + 1 >= kThinLayers) {
-        // As deep as it goes: the rest of the pixel is taken to be more of the same (the layers' mean)
-        // rather than background.
-        float f = weight[l] / (1.0f - weight[l]);
-        over_c[l] += f * over_c[l];
-        over_e[l] += f * over_e[l];
-        weight[l] = 0.0f;
-        continue;
-      }
-      rh.ray.tnear[l] = dist;  // on from the hit, past the rest of this microtubule
-      Passed& p = passed[static_cast<std::size_t>(rh.ray.id[l])];
-      p.mt[static_cast<std::size_t>(p.count++)] = tc.segment_mt[seg];
-      again[l] = -1;
-      more = true;
     }
-    if (!more) break;
-    // Ray by ray: few of a packet's rays go on, and a packet traverses as much for one as for eight.
-    for (int l = 0; l < m; ++l) {
-      if (!again[l]) continue;
-      RTCRayHit one;
-      one.ray.org_x = rh.ray.org_x[l], one.ray.org_y = rh.ray.org_y[l], one.ray.org_z = rh.ray.org_z[l];
-      one.ray.dir_x = rh.ray.dir_x[l], one.ray.dir_y = rh.ray.dir_y[l], one.ray.dir_z = rh.ray.dir_z[l];
-      one.ray.tnear = rh.ray.tnear[l];
-      one.ray.tfar = rh.ray.tfar[l];
-      one.ray.time = rh.ray.time[l];
-      one.ray.mask = rh.ray.mask[l];
-      one.ray.id = rh.ray.id[l];
-      one.ray.flags = 0;
-      one.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-      one.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-      rtcIntersect1(top, &ctx->base, &one);
-      rh.ray.tfar[l] = one.ray.tfar;
-      rh.hit.geomID[l] = one.hit.geomID;
-      rh.hit.instID[0][l] = one.hit.instID[0];
-      rh.hit.primID[l] = one.hit.primID;
-      rh.hit.u[l] = one.hit.u;
-      rh.hit.v[l] = one.hit.v;
-      rh.hit.Ng_x[l] = one.hit.Ng_x, rh.hit.Ng_y[l] = one.hit.Ng_y, rh.hit.Ng_z[l] = one.hit.Ng_z;
+    if (h.overflow && end == h.hit.begin() + h.count && weight[l] < 1.0f) {
+      // More were met than kept, all in front of the opaque hit: the rest of the pixel is taken to be
+      // more of the same (the layers' mean) rather than what the nearest kThinLayers let through.
+      float f = weight[l] / (1.0f - weight[l]);
+      over_c[l] += f * over_c[l];
+      over_e[l] += f * over_e[l];
+      weight[l] = 0.0f;
     }
   }
-  ctx->passed = nullptr;
   return any;
 }
 
@@ -1167,7 +1180,7 @@ std::int64_t Renderer::pick(int x, int y, int width, int height) const {
   float ndc_y = (1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(height)) * ty;
   Vec3 dir = glm::normalize(cam.forward + ndc_x * cam.right + ndc_y * cam.up);
   TubeContext ctx;
-  init_context(ctx);
+  init_context(ctx, nullptr, nullptr);  // widened tubes are solid to a pick
   RTCRayHit rh;
   rh.ray.org_x = cam.position.x, rh.ray.org_y = cam.position.y, rh.ray.org_z = cam.position.z;
   rh.ray.dir_x = dir.x, rh.ray.dir_y = dir.y, rh.ray.dir_z = dir.z;
