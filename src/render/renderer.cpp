@@ -406,7 +406,6 @@ struct Renderer::Impl {
     float min_px = 0.0f, px_angle = 0.0f;       // what the widening was built for: width, pixel angle,
     Vec3 eye{0.0f};                             // camera position
     float reach = 0.0f;                         // and distance to the tubes' centre
-    std::vector<Vec3> vertex;                   // per control point
     // Whether the widths built for still suit `cam` and `s`: the camera moved less than a quarter of
     // its distance to the tubes and the pixel angle changed by less than 10 %, so a tube drawn 1 px
     // wide is still about 0.75 to 1.3 px wide.
@@ -754,7 +753,6 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
       tc.owners.resize(0);
       tc.owners.resize(tubes.size());
       tc.drawn_radius.clear();
-      tc.vertex.clear();
       tc.radius.clear();
       // Cached with the frame's groups: a camera move does not recompute them.
       parallel_for(tubes.size(), 256, [&](std::size_t b, std::size_t e) {
@@ -778,7 +776,6 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
           float wide = std::max(radius, half_width);
           xyzr.insert(xyzr.end(), {p.x, p.y, p.z, wide});
           tc.drawn_radius.push_back(wide);
-          tc.vertex.push_back(p);
         }
         for (std::uint32_t i = 0; i + 1 < pts.size(); ++i) {
           index.push_back(base + i);
