@@ -870,8 +870,9 @@ struct CameraSample {
 };
 
 // tx, ty: the half extents of the image plane at distance 1 (tan of half the field of view).
-CameraSample camera_sample(const Camera& cam, float tx, float ty, RandomStream& rng, std::size_t x, std::size_t y, int w,
-                           int h) {
+// Inlined into shade_packet (as a call it showed as 4-5 % of a close-up preview in perf).
+[[gnu::always_inline]] inline CameraSample camera_sample(const Camera& cam, float tx, float ty, RandomStream& rng,
+                                                         std::size_t x, std::size_t y, int w, int h) {
   float jx = static_cast<float>(rng.uniform()), jy = static_cast<float>(rng.uniform());
   float ndc_x = (2.0f * (static_cast<float>(x) + jx) / static_cast<float>(w) - 1.0f) * tx;
   float ndc_y = (1.0f - 2.0f * (static_cast<float>(y) + jy) / static_cast<float>(h)) * ty;
