@@ -7,6 +7,7 @@
 #include <png.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -62,7 +63,7 @@ namespace {
 // The curves as templates, so the finishing loop is compiled once per curve with no switch per channel
 // (tone and tone_pixel were about 4 % of a preview frame in perf, 2026-12-16).
 template <ToneMap M>
-float tone_of(float x) {
+[[gnu::always_inline]] inline float tone_of(float x) {
   x = std::max(0.0f, x);
   if constexpr (M == ToneMap::None) return std::min(1.0f, x);
   if constexpr (M == ToneMap::Reinhard) return x / (1.0f + x);
@@ -72,7 +73,7 @@ float tone_of(float x) {
 }
 
 template <ToneMap M>
-Vec3 tone_pixel_of(Vec3 c) {
+[[gnu::always_inline]] inline Vec3 tone_pixel_of(Vec3 c) {
   c = glm::max(c, Vec3(0.0f));
   Vec3 each(tone_of<M>(c.x), tone_of<M>(c.y), tone_of<M>(c.z));
   float peak = std::max({c.x, c.y, c.z});
@@ -103,7 +104,6 @@ Vec3 tone_pixel(Vec3 c, ToneMap m) {
 
 namespace {
 
-constexpr int kSrgbSteps = 4096;
 
 std::uint8_t srgb8_exact(float x) {
   x = std::clamp(x, 0.0f, 1.0f);
@@ -113,18 +113,26 @@ std::uint8_t srgb8_exact(float x) {
 
 // srgb8_exact without its pow (about 9 % of a preview frame in perf, 2026-12-15): threshold[k] is the
 // smallest float with srgb8_exact(x) >= k, found by bisection over the ordered bit patterns of [0, 1];
-// the code of x is the number of thresholds <= x, bit-identical to srgb8_exact. A table over 4096 equal
-// steps of [0, 1] gives the code at the step's start; the thresholds then correct it (at most one code
-// per step).
+// the code of x is the number of thresholds <= x, bit-identical to srgb8_exact. start[] holds the code
+// at the start of each bucket of bit patterns: exponent and top 8 mantissa bits, a relative width of
+// 1/256, from 2^-20 (code 0 below) to 1. The curve rises at most 0.44 codes per bucket (112 x^-0.58
+// codes per unit on its power part), so one threshold decides between the bucket's code and the next:
+// one dependent lookup, where equal steps of [0, 1] needed a correction either way (4 % of a close-up
+// preview, 2026-12-16). Checked against srgb8_exact for every float in (0, 1).
+constexpr int kSrgbShift = 15;                 // 23 mantissa bits, 8 kept
+constexpr std::uint32_t kSrgbLow = 0x35800000u;  // the bits of 2^-20
+constexpr int kSrgbBuckets = static_cast<int>((0x3F800000u - kSrgbLow) >> kSrgbShift);
+
+std::uint32_t float_bits(float f) {
+  std::uint32_t u;
+  std::memcpy(&u, &f, 4);
+  return u;
+}
+
 struct SrgbTable {
   float threshold[257];
-  std::uint8_t start[kSrgbSteps + 1];
+  std::uint8_t start[kSrgbBuckets];
   SrgbTable() {
-    auto bits = [](float f) {
-      std::uint32_t u;
-      std::memcpy(&u, &f, 4);
-      return u;
-    };
     auto from = [](std::uint32_t u) {
       float f;
       std::memcpy(&f, &u, 4);
@@ -133,7 +141,7 @@ struct SrgbTable {
     threshold[0] = -1.0f;                                   // every x counts
     threshold[256] = std::numeric_limits<float>::infinity();  // none does
     for (int k = 1; k < 256; ++k) {
-      std::uint32_t lo = bits(0.0f), hi = bits(1.0f);  // srgb8_exact(1) = 255 >= k
+      std::uint32_t lo = float_bits(0.0f), hi = float_bits(1.0f);  // srgb8_exact(1) = 255 >= k
       while (lo < hi) {  // non-negative floats order like their bit patterns
         std::uint32_t mid = lo + (hi - lo) / 2;
         if (srgb8_exact(from(mid)) >= k) hi = mid;
@@ -141,7 +149,8 @@ struct SrgbTable {
       }
       threshold[k] = from(lo);
     }
-    for (int i = 0; i <= kSrgbSteps; ++i) start[i] = srgb8_exact(static_cast<float>(i) / kSrgbSteps);
+    for (int b = 0; b < kSrgbBuckets; ++b)
+      start[b] = srgb8_exact(from((static_cast<std::uint32_t>(b) << kSrgbShift) + kSrgbLow));
   }
 };
 
@@ -150,15 +159,12 @@ const SrgbTable& srgb_table() {
   return table;
 }
 
-std::uint8_t srgb8(const SrgbTable& table, float x) {
+[[gnu::always_inline]] inline std::uint8_t srgb8(const SrgbTable& table, float x) {
   if (!(x > 0.0f)) return 0;  // also NaN, as std::clamp would not
   if (x >= 1.0f) return 255;
-  // One step down (x * steps rounded up into the next step) or up (a code change within the step) at
-  // most, as the steepest part of the curve (12.92 * 255 / 4096 codes per step) allows; branch-free, as
-  // the branches were mispredicted about half the time. Checked against srgb8_exact for every float
-  // in (0, 1) (2026-12-16).
-  int k = table.start[static_cast<int>(x * kSrgbSteps)];
-  k -= x < table.threshold[k];
+  const std::uint32_t u = float_bits(x);
+  if (u < kSrgbLow) return 0;
+  int k = table.start[(u - kSrgbLow) >> kSrgbShift];
   k += x >= table.threshold[k + 1];
   return static_cast<std::uint8_t>(k);
 }
@@ -192,9 +198,17 @@ RgbImage finish_image(const Accumulator& acc, const FinishSettings& s) {
   }
   float inv = 1.0f / static_cast<float>(acc.samples);
   std::vector<float> glow;
-  // Bloom only when something glows (highlighted instances); else the copy and blur are wasted.
-  bool glows = s.bloom && s.bloom_strength > 0.0f &&
-               std::any_of(acc.emission.begin(), acc.emission.end(), [](float e) { return e != 0.0f; });
+  // Bloom only when something glows (highlighted instances); else the copy and blur are wasted. The
+  // check is a parallel scan: serial, it was a tenth of a 960 x 540 finish.
+  std::atomic<bool> glows{false};
+  if (s.bloom && s.bloom_strength > 0.0f) {
+    parallel_for(n, std::size_t{1} << 16, [&](std::size_t b, std::size_t e) {
+      if (!glows.load(std::memory_order_relaxed) &&
+          std::any_of(acc.emission.begin() + static_cast<std::ptrdiff_t>(b),
+                      acc.emission.begin() + static_cast<std::ptrdiff_t>(e), [](float x) { return x != 0.0f; }))
+        glows.store(true, std::memory_order_relaxed);
+    });
+  }
   if (glows) {
     glow = acc.emission;
     for (float& x : glow) x *= inv;
