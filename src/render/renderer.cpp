@@ -263,6 +263,9 @@ struct Renderer::Impl {
   std::vector<std::uint32_t> dyn_owner;
   std::vector<int> pf_count;  // by mt
   std::vector<Vec3> tones;    // microtubule_tone by mt (its three pow calls per shaded hit showed in perf)
+  std::array<Vec3, 9> close_colours;  // molecule_colour by 3 * subunit + nucleotide (a call per hit in perf)
+  Vec3 key_light{0.0f};               // towards the key light, from the camera (build_view)
+  float half_tan = 0.0f;              // tan of half the vertical field of view
   RenderStats stats;
 
   explicit Impl(MoleculeLibrary l) : lib(std::move(l)) {
@@ -270,6 +273,10 @@ struct Renderer::Impl {
     if (!device) throw std::runtime_error("Embree: cannot create a device (does this CPU support SSE2?)");
     rtcSetDeviceErrorFunction(device, embree_error, nullptr);
     templates.resize(lib.templates.size());
+    for (int sub = 0; sub < 3; ++sub)
+      for (int nuc = 0; nuc < 3; ++nuc)
+        close_colours[static_cast<std::size_t>(3 * sub + nuc)] =
+            molecule_colour(static_cast<Subunit>(sub), static_cast<Nucleotide>(nuc));
     for (auto& t : templates) t.fill(nullptr);
     for (const auto& t : lib.templates) max_radius = std::max(max_radius, t.bounding_radius_nm);
   }
@@ -653,6 +660,8 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
   auto start = std::chrono::steady_clock::now();
   const Frame& f = *frame;
   cam = camera;
+  key_light = glm::normalize(0.7f * cam.up - 0.45f * cam.right - 0.55f * cam.forward);
+  half_tan = std::tan(0.5f * cam.fov_y_rad);
   s = settings;
   ++generation;
   stats = {};
@@ -853,7 +862,8 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
 }
 
 Vec3 Renderer::Impl::base_colour(const Frame& f, std::size_t k, float dist, bool tube) const {
-  Vec3 close = molecule_colour(f.subunit[k], f.nucleotide[k]);
+  Vec3 close = close_colours[3u * std::min<unsigned>(static_cast<unsigned>(f.subunit[k]), 2u) +
+                             std::min<unsigned>(static_cast<unsigned>(f.nucleotide[k]), 2u)];
   if (const auto& c = lib.templates[f.template_id[k]].colour; c && f.subunit[k] == Subunit::None) close = *c;
   if (f.mt[k] < 0) return close;
   float span = std::max(1e-3f, s.colour_blend_end_nm - s.colour_blend_start_nm);
@@ -900,8 +910,7 @@ struct CameraSample {
 void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, int h, int first, int count, bool overwrite,
                                   float* colour, float* emission) const {
   const Frame& f = *frame;
-  const Vec3 light = glm::normalize(0.7f * cam.up - 0.45f * cam.right - 0.55f * cam.forward);
-  const float ty = std::tan(0.5f * cam.fov_y_rad), tx = ty * static_cast<float>(w) / static_cast<float>(h);
+  const float ty = half_tan, tx = ty * static_cast<float>(w) / static_cast<float>(h);
   const TubeCache& tc = tube_cache;
   const bool widened = tc.min_px > 0.0f && tc.segments > 0;
   const ThinTubes thin{tc.drawn_radius.data(), tc.segment_vertex.data(), tc.radius.data(), tc.segment_tube.data(),
@@ -950,7 +959,7 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
     over_c.fill(Vec3(0.0f));
     over_e.fill(Vec3(0.0f));
     const bool through =
-        widened && blend_thin_tubes(rh, m, cs.data(), met, light, weight.data(), over_c.data(), over_e.data());
+        widened && blend_thin_tubes(rh, m, cs.data(), met, key_light, weight.data(), over_c.data(), over_e.data());
 
     // Hits: normal, point, instance; AO rays per hit, traced as packets of the lanes' a-th rays.
     struct Hit {
@@ -1033,7 +1042,7 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
       const Frame& of = q.tube ? tube_cache.owners : f;
       float occ = ao ? 1.0f - s.ao_strength * static_cast<float>(q.occluded) / static_cast<float>(s.ao_rays) : 1.0f;
       Vec3 glow;
-      Vec3 c = shade_surface(of, q.k, q.tube, q.n, q.dist, occ, light, glow);
+      Vec3 c = shade_surface(of, q.k, q.tube, q.n, q.dist, occ, key_light, glow);
       if (through) {
         c = weight[l] * c + over_c[l];
         glow = weight[l] * glow + over_e[l];
@@ -1049,7 +1058,7 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
     }
 }
 
-Vec3 Renderer::Impl::shade_surface(const Frame& of, std::size_t k, bool tube, Vec3 n, float dist, float occ, Vec3 light,
+[[gnu::always_inline]] inline Vec3 Renderer::Impl::shade_surface(const Frame& of, std::size_t k, bool tube, Vec3 n, float dist, float occ, Vec3 light,
                                    Vec3& glow) const {
   Vec3 base = base_colour(of, k, dist, tube);
   const bool lit = highlighted(of, k);
