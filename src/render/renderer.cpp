@@ -774,15 +774,48 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
       for (const Members* m : tubes) lo = glm::min(lo, m->lo), hi = glm::max(hi, m->hi);
       tc.reach = glm::distance(0.5f * (lo + hi), cam.position);
       for (std::size_t t = 0; t < tubes.size(); ++t) {
+        const Run& first = tubes[t]->runs.front();
+        if (first.deferred >= 0 && !tubes[t]->materialized) {
+          const DeferredRun& run = f.deferred[static_cast<std::size_t>(first.deferred)];
+          run.source->write(first.begin - run.begin, 1, tc.owners, t);
+        } else {
+          copy_instance(f, first.begin, tc.owners, t);
+        }
+      }
+      // A tube's end that no other tube of its microtubule continues (within two of its steps) is a
+      // true end: there the widening tapers to the true radius over as much length as it adds, so the
+      // drawn end adds no more light than the true one. (A 3 um microtubule 0.2 px wide, converged: 3 %
+      // more light than its true width untapered, 1 % less tapered, 2026-12-16.)
+      std::unordered_map<std::int32_t, std::vector<std::uint32_t>> by_mt;
+      for (std::size_t t = 0; t < tubes.size(); ++t)
+        if (tc.owners.mt[t] >= 0) by_mt[tc.owners.mt[t]].push_back(static_cast<std::uint32_t>(t));
+      auto continued = [&](std::size_t t, Vec3 end, float near) {
+        if (tc.owners.mt[t] < 0) return false;
+        for (std::uint32_t u : by_mt[tc.owners.mt[t]]) {
+          if (u == t) continue;
+          const std::vector<Vec3>& q = tubes[u]->tube_pts;
+          if (glm::distance(end, q.front()) < near || glm::distance(end, q.back()) < near) return true;
+        }
+        return false;
+      };
+      for (std::size_t t = 0; t < tubes.size(); ++t) {
         const Members* m = tubes[t];
         const std::vector<Vec3>& pts = m->tube_pts;
         const float radius = m->tube_radius;
         tc.radius.push_back(radius);
         std::uint32_t base = static_cast<std::uint32_t>(xyzr.size() / 4);
-        for (const Vec3& p : pts) {
+        std::vector<float> along(pts.size(), 0.0f);  // polyline length from the first point
+        for (std::size_t i = 1; i < pts.size(); ++i) along[i] = along[i - 1] + glm::distance(pts[i - 1], pts[i]);
+        const float length = along.back(), near = 2.0f * (pts.size() > 1 ? length / static_cast<float>(pts.size() - 1) : 1.0f);
+        const bool open_start = tc.min_px > 0.0f && !continued(t, pts.front(), near);
+        const bool open_end = tc.min_px > 0.0f && !continued(t, pts.back(), near);
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+          const Vec3& p = pts[i];
           // Half the minimum width at this point's depth, in nm.
           float half_width = 0.5f * tc.min_px * tc.px_angle * std::max(0.0f, depth(p));
           float wide = std::max(radius, half_width);
+          if (open_start) wide = std::min(wide, std::max(radius, along[i]));
+          if (open_end) wide = std::min(wide, std::max(radius, length - along[i]));
           xyzr.insert(xyzr.end(), {p.x, p.y, p.z, wide});
           tc.drawn_radius.push_back(wide);
         }
@@ -790,13 +823,6 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
           index.push_back(base + i);
           tc.owner.push_back(m->runs.front().begin);
           tc.segment_tube.push_back(static_cast<std::uint32_t>(t));
-        }
-        const Run& first = m->runs.front();
-        if (first.deferred >= 0 && !m->materialized) {
-          const DeferredRun& run = f.deferred[static_cast<std::size_t>(first.deferred)];
-          run.source->write(first.begin - run.begin, 1, tc.owners, t);
-        } else {
-          copy_instance(f, first.begin, tc.owners, t);
         }
       }
       RTCScene sc = rtcNewScene(device);
