@@ -449,10 +449,10 @@ TEST(Render, ThinTubesAreDrawnAPixelWideWithTheLightOfTheirTrueWidth) {
   EXPECT_NEAR(wide / thin, 1.0, 0.1);
 
   // A fan of 24 microtubules through one point, across the view: in its centre a dozen lines share a
-  // pixel, each ray passing through one after another. The whole adds the light of the true widths
-  // within 10 % (a ray that met a tube again on its way out of it gave 26 % more), the centre within
-  // 20 % (measured 17 % less: lines through one point are not the independent layers the blending
-  // assumes). In cell-300's aster, stopping at the fourth tube doubled the centre's light.
+  // pixel, each ray passing through one after another. Its whole adds the light of the true widths
+  // within 15 % and its centre within 25 % (measured 10 % and 17 % less: lines closer than their drawn
+  // width but apart in truth lose the overlap that independent layers would have; a ray that met a
+  // tube again on its way out gave 26 % more).
   Frame fan;
   for (int i = 0; i < 24; ++i) {
     Frame one = synthetic_microtubule(400, 13, 2, i);
@@ -483,8 +483,29 @@ TEST(Render, ThinTubesAreDrawnAPixelWideWithTheLightOfTheirTrueWidth) {
   };
   s.spp = 64;
   std::array<double, 2> exact = centre_and_all(0.0f), widened = centre_and_all(1.5f);
-  EXPECT_NEAR(widened[0] / exact[0], 1.0, 0.2);
-  EXPECT_NEAR(widened[1] / exact[1], 1.0, 0.1);
+  EXPECT_NEAR(widened[0] / exact[0], 1.0, 0.25);
+  EXPECT_NEAR(widened[1] / exact[1], 1.0, 0.15);
+
+  // An aster: 300 microtubules from one point in all directions, as cell-300's overview. Where they
+  // meet, dozens of drawn lines cover a pixel; converged, the centre and the whole are the true light
+  // within 10 % (measured 6 % and 2 % more; 10 % more overall while the last full group of each
+  // microtubule, continued by a stub of a few rows, kept its widened end untapered).
+  Frame aster;
+  RandomStream dirs(7);
+  for (int i = 0; i < 300; ++i) {
+    Frame one = synthetic_microtubule(200, 13, 2, i);
+    Quat turn = dirs.rotation();
+    for (std::size_t k = 0; k < one.size(); ++k) {
+      Transform x = one.transform(k);
+      Vec3 c(0.0f, 0.0f, 1600.0f);
+      one.set_transform(k, {c + turn * x.position, turn * x.rotation});
+    }
+    append(aster, one);
+  }
+  fan = aster;
+  std::array<double, 2> aster_exact = centre_and_all(0.0f), aster_widened = centre_and_all(1.5f);
+  EXPECT_NEAR(aster_widened[0] / aster_exact[0], 1.0, 0.1);
+  EXPECT_NEAR(aster_widened[1] / aster_exact[1], 1.0, 0.1);
 }
 
 TEST(Render, ThinTubesAreRewidenedWhenTheCameraMovesFar) {

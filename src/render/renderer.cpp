@@ -119,7 +119,7 @@ void embree_error(void* /*user*/, RTCError code, const char* str) {
 }
 
 // A widened tube's hit as the intersection filter records it (RenderSettings::tube_min_width_px).
-constexpr int kThinLayers = 16;  // the most widened tubes one ray blends (Renderer::Impl::blend_thin_tubes)
+constexpr int kThinLayers = 64;  // the most widened tubes one ray blends (Renderer::Impl::blend_thin_tubes)
 struct ThinHit {
   float t, u;
   std::uint32_t segment;
@@ -450,10 +450,10 @@ struct Renderer::Impl {
   // microtubule (its tubes' overlapping ends and a ray's way out count once, as the union of true
   // widths would): each adds weight * coverage * its colour to over_c (coverage = true / drawn radius)
   // and leaves weight * (1 - coverage) to what lies behind. A sub-pixel tube's occlusion is below what
-  // its pixel can show, so these have no occlusion ray. kThinLayers at most: the centre of cell-300's
-  // aster stacks a dozen 1.5 px lines in a pixel; beyond them the rest is taken to be more of the same
-  // (with 4 and an opaque fifth, that centre had twice its light, 2026-12-16). Returns whether any ray
-  // met one.
+  // its pixel can show, so these have no occlusion ray. kThinLayers (64) at most, beyond which the
+  // rest is taken to be more of the same: the centre of cell-300's aster stacks dozens of 1.5 px lines
+  // in a pixel (with 16 it had a quarter more light than the true widths, with 4 and an opaque fifth
+  // twice as much; 2026-12-16). Returns whether any ray met one.
   bool blend_thin_tubes(const RTCRayHit8& rh, int m, const CameraSample* cs, std::array<ThinHits, kPacket>& met,
                         Vec3 light, float* weight, Vec3* over_c, Vec3* over_e) const;
   // overwrite: set the pixels' sums rather than add to them (the accumulator's first samples).
@@ -783,18 +783,24 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
         }
       }
       // A tube's end that no other tube of its microtubule continues (within two of its steps) is a
-      // true end: there the widening tapers to the true radius over as much length as it adds, so the
-      // drawn end adds no more light than the true one. (A 3 um microtubule 0.2 px wide, converged: 3 %
+      // true end: there the widening tapers to the true radius over as much length, on screen, as it
+      // adds, so the drawn end adds no more light than the true one. (A 3 um microtubule 0.2 px wide, converged: 3 %
       // more light than its true width untapered, 1 % less tapered, 2026-12-16.)
       std::unordered_map<std::int32_t, std::vector<std::uint32_t>> by_mt;
       for (std::size_t t = 0; t < tubes.size(); ++t)
         if (tc.owners.mt[t] >= 0) by_mt[tc.owners.mt[t]].push_back(static_cast<std::uint32_t>(t));
-      auto continued = [&](std::size_t t, Vec3 end, float near) {
+      // Continued: another tube of the microtubule, at least `near` long, starts near `end` and goes on
+      // away from `other`, the tube's other end. (A last group of a few rows makes a stub that is drawn
+      // at its true radius; it must not keep the group before it from tapering.)
+      auto continued = [&](std::size_t t, Vec3 end, Vec3 other, float near) {
         if (tc.owners.mt[t] < 0) return false;
+        const Vec3 out = end - other;
         for (std::uint32_t u : by_mt[tc.owners.mt[t]]) {
           if (u == t) continue;
           const std::vector<Vec3>& q = tubes[u]->tube_pts;
-          if (glm::distance(end, q.front()) < near || glm::distance(end, q.back()) < near) return true;
+          if (glm::distance(q.front(), q.back()) < near) continue;
+          if (glm::distance(end, q.front()) < near && glm::dot(q.back() - q.front(), out) > 0.0f) return true;
+          if (glm::distance(end, q.back()) < near && glm::dot(q.front() - q.back(), out) > 0.0f) return true;
         }
         return false;
       };
@@ -807,15 +813,23 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
         std::vector<float> along(pts.size(), 0.0f);  // polyline length from the first point
         for (std::size_t i = 1; i < pts.size(); ++i) along[i] = along[i - 1] + glm::distance(pts[i - 1], pts[i]);
         const float length = along.back(), near = 2.0f * (pts.size() > 1 ? length / static_cast<float>(pts.size() - 1) : 1.0f);
-        const bool open_start = tc.min_px > 0.0f && !continued(t, pts.front(), near);
-        const bool open_end = tc.min_px > 0.0f && !continued(t, pts.back(), near);
+        const bool open_start = tc.min_px > 0.0f && !continued(t, pts.front(), pts.back(), near);
+        const bool open_end = tc.min_px > 0.0f && !continued(t, pts.back(), pts.front(), near);
         for (std::size_t i = 0; i < pts.size(); ++i) {
           const Vec3& p = pts[i];
           // Half the minimum width at this point's depth, in nm.
           float half_width = 0.5f * tc.min_px * tc.px_angle * std::max(0.0f, depth(p));
           float wide = std::max(radius, half_width);
-          if (open_start) wide = std::min(wide, std::max(radius, along[i]));
-          if (open_end) wide = std::min(wide, std::max(radius, length - along[i]));
+          if (open_start || open_end) {
+            // The taper is measured on screen: along the axis foreshortened by the view, so a tube seen
+            // nearly end on keeps its true width rather than showing a widened disc.
+            Vec3 axis = pts[std::min(i + 1, pts.size() - 1)] - pts[i > 0 ? i - 1 : 0];
+            Vec3 view = p - cam.position;
+            float la = glm::length(axis), lv = glm::length(view);
+            float across = la > 0.0f && lv > 0.0f ? glm::length(glm::cross(axis / la, view / lv)) : 1.0f;
+            if (open_start) wide = std::min(wide, std::max(radius, along[i] * across));
+            if (open_end) wide = std::min(wide, std::max(radius, (length - along[i]) * across));
+          }
           xyzr.insert(xyzr.end(), {p.x, p.y, p.z, wide});
           tc.drawn_radius.push_back(wide);
         }
