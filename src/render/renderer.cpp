@@ -964,6 +964,7 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
   sum_c.fill(Vec3(0.0f));
   sum_e.fill(Vec3(0.0f));
   const std::uint64_t pixel_prefix = stream_prefix(s.seed, static_cast<std::uint64_t>(s.frame_index));
+  const bool pinhole = !(cam.aperture_nm > 0.0f);
   for (int si = first; si < first + count; ++si) {
     std::array<RandomStream, kPacket> rng;
     std::array<CameraSample, kPacket> cs;
@@ -986,10 +987,42 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
       }
       const std::uint64_t pixel = y * static_cast<std::size_t>(w) + x0 + static_cast<std::size_t>(l);
       rng[l] = RandomStream(stream_key_from(pixel_prefix, pixel * 65536u + static_cast<std::uint64_t>(si), Purpose::Render));
-      cs[l] = camera_sample(cam, tx, ty, rng[l], x0 + static_cast<std::size_t>(l), y, w, h);
-      rh.ray.org_x[l] = cs[l].org.x, rh.ray.org_y[l] = cs[l].org.y, rh.ray.org_z[l] = cs[l].org.z;
-      rh.ray.dir_x[l] = cs[l].dir.x, rh.ray.dir_y[l] = cs[l].dir.y, rh.ray.dir_z[l] = cs[l].dir.z;
-      rh.ray.time[l] = cs[l].time;
+    }
+    if (pinhole && m == kPacket) {
+      // A pinhole's full packet: the draws lane by lane, then the directions in loops over the lanes
+      // that the compiler vectorizes, with camera_sample's operations in its order (the same bits).
+      alignas(32) float jx[kPacket], jy[kPacket], vx[kPacket], vy[kPacket], vz[kPacket];
+      for (int l = 0; l < kPacket; ++l) {
+        jx[l] = static_cast<float>(rng[l].uniform());
+        jy[l] = static_cast<float>(rng[l].uniform());
+        rng[l].skip(2);  // the lens sample's place (camera_sample)
+        rh.ray.time[l] = static_cast<float>(rng[l].uniform());
+      }
+      const float fw = static_cast<float>(w), fh = static_cast<float>(h), fy = static_cast<float>(y);
+      for (int l = 0; l < kPacket; ++l) {
+        float ndc_x = (2.0f * (static_cast<float>(x0 + static_cast<std::size_t>(l)) + jx[l]) / fw - 1.0f) * tx;
+        float ndc_y = (1.0f - 2.0f * (fy + jy[l]) / fh) * ty;
+        vx[l] = cam.forward.x + ndc_x * cam.right.x + ndc_y * cam.up.x;
+        vy[l] = cam.forward.y + ndc_x * cam.right.y + ndc_y * cam.up.y;
+        vz[l] = cam.forward.z + ndc_x * cam.right.z + ndc_y * cam.up.z;
+      }
+      for (int l = 0; l < kPacket; ++l) {
+        float inv = 1.0f / std::sqrt(vx[l] * vx[l] + vy[l] * vy[l] + vz[l] * vz[l]);  // glm::normalize
+        rh.ray.dir_x[l] = vx[l] * inv;
+        rh.ray.dir_y[l] = vy[l] * inv;
+        rh.ray.dir_z[l] = vz[l] * inv;
+      }
+      for (int l = 0; l < kPacket; ++l) {
+        rh.ray.org_x[l] = cam.position.x, rh.ray.org_y[l] = cam.position.y, rh.ray.org_z[l] = cam.position.z;
+        cs[l] = {cam.position, Vec3(rh.ray.dir_x[l], rh.ray.dir_y[l], rh.ray.dir_z[l]), rh.ray.time[l]};
+      }
+    } else {
+      for (int l = 0; l < m; ++l) {
+        cs[l] = camera_sample(cam, tx, ty, rng[l], x0 + static_cast<std::size_t>(l), y, w, h);
+        rh.ray.org_x[l] = cs[l].org.x, rh.ray.org_y[l] = cs[l].org.y, rh.ray.org_z[l] = cs[l].org.z;
+        rh.ray.dir_x[l] = cs[l].dir.x, rh.ray.dir_y[l] = cs[l].dir.y, rh.ray.dir_z[l] = cs[l].dir.z;
+        rh.ray.time[l] = cs[l].time;
+      }
     }
     for (ThinHits& t : met) t.count = 0, t.overflow = false;
     rtcIntersect8(valid, top, &ctx.base, &rh);
