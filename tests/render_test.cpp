@@ -163,6 +163,25 @@ TEST(Render, SameImageForOneAndTwoThreads) {
     two = r.render(f, cam, s);
   }
   EXPECT_EQ(one.rgb, two.rgb);
+
+  // Far away, pinhole: widened tubes blended over one another (the filter's hits come in each ray's
+  // own traversal order), and the pinhole's vectorized ray directions.
+  Frame pair = synthetic_microtubule(400, 13);
+  append(pair, synthetic_microtubule(400, 13, 2, 1, Vec3(-300.0f, 40.0f, 200.0f)));
+  Camera far = look_at({18000.0f, 0.0f, 1600.0f}, {0.0f, 0.0f, 1600.0f}, {0, 0, 1}, 0.6f, 0.0f, 0.0f);
+  RenderSettings fs = small_settings(160, 90, 3);
+  {
+    ThreadLimit limit(1);
+    Renderer r(tubulin_library());
+    one = r.render(pair, far, fs);
+    ASSERT_GT(r.stats().tube_segments, 0u);
+  }
+  {
+    ThreadLimit limit(2);
+    Renderer r(tubulin_library());
+    two = r.render(pair, far, fs);
+  }
+  EXPECT_EQ(one.rgb, two.rgb);
 }
 
 TEST(Render, OverexposedHighlightsKeepTheirHue) {
