@@ -157,6 +157,8 @@ struct ThinTubes {
   const float* radius;
   const std::uint32_t* segment_tube;
   const std::int32_t* segment_mt;
+  std::uint32_t flat_first;  // the segments of geometry 1 (flat ribbons) follow the round ones
+  std::uint32_t segment(unsigned geom, unsigned prim) const { return geom == 1 ? flat_first + prim : prim; }
   float coverage(std::uint32_t seg, float u) const {
     const std::uint32_t v = segment_vertex[seg];
     return radius[segment_tube[seg]] / (drawn_radius[v] + u * (drawn_radius[v + 1] - drawn_radius[v]));
@@ -185,7 +187,8 @@ void thin_tube_filter(const RTCFilterFunctionNArguments* args) {
   if (!c->tubes) return;
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] == 0) continue;
-    const std::uint32_t seg = RTCHitN_primID(args->hit, args->N, i);
+    const std::uint32_t seg =
+        c->tubes->segment(RTCHitN_geomID(args->hit, args->N, i), RTCHitN_primID(args->hit, args->N, i));
     const float u = RTCHitN_u(args->hit, args->N, i);
     if (c->tubes->coverage(seg, u) >= 1.0f) continue;  // drawn at its true width: opaque
     if (c->collect) {
@@ -409,6 +412,13 @@ struct Renderer::Impl {
     std::vector<float> drawn_radius;            // per control point
     std::vector<std::uint32_t> segment_vertex;  // per segment: its first control point
     std::vector<std::int32_t> segment_mt;       // per segment: its microtubule (-1 - tube when none)
+    // Tubes widened along their whole length are never seen as surfaces, only blended: they are drawn
+    // as flat, ray-facing ribbons (geometry 1; cheaper to intersect than round tubes, about 20 % of an
+    // overview preview), shaded with the normal the round tube would have there. Their segments follow
+    // the round tubes' (geometry 0) in the per-segment arrays.
+    std::uint32_t flat_first = 0;
+    std::vector<Vec3> vertex;  // per control point
+    std::uint32_t segment(unsigned geom, unsigned prim) const { return geom == 1 ? flat_first + prim : prim; }
     std::vector<float> radius;                  // per tube
     float min_px = 0.0f, px_angle = 0.0f;       // what the widening was built for: width, pixel angle,
     Vec3 eye{0.0f};                             // camera position
@@ -762,7 +772,12 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
       tc.owners.resize(0);
       tc.owners.resize(tubes.size());
       tc.drawn_radius.clear();
+      tc.vertex.clear();
       tc.radius.clear();
+      struct Segment {
+        std::uint32_t vertex, owner, tube;
+      };
+      std::vector<Segment> round_segments, flat_segments;
       // Cached with the frame's groups: a camera move does not recompute them.
       parallel_for(tubes.size(), 256, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) tube_points(*tubes[i]);
@@ -810,6 +825,7 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
         const float radius = m->tube_radius;
         tc.radius.push_back(radius);
         std::uint32_t base = static_cast<std::uint32_t>(xyzr.size() / 4);
+        bool all_widened = true;
         std::vector<float> along(pts.size(), 0.0f);  // polyline length from the first point
         for (std::size_t i = 1; i < pts.size(); ++i) along[i] = along[i - 1] + glm::distance(pts[i - 1], pts[i]);
         const float length = along.back(), near = 2.0f * (pts.size() > 1 ? length / static_cast<float>(pts.size() - 1) : 1.0f);
@@ -832,24 +848,36 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
           }
           xyzr.insert(xyzr.end(), {p.x, p.y, p.z, wide});
           tc.drawn_radius.push_back(wide);
+          tc.vertex.push_back(p);
+          all_widened = all_widened && wide > radius;
         }
-        for (std::uint32_t i = 0; i + 1 < pts.size(); ++i) {
-          index.push_back(base + i);
-          tc.owner.push_back(m->runs.front().begin);
-          tc.segment_tube.push_back(static_cast<std::uint32_t>(t));
-        }
+        for (std::uint32_t i = 0; i + 1 < pts.size(); ++i)
+          (all_widened ? flat_segments : round_segments)
+              .push_back({base + i, m->runs.front().begin, static_cast<std::uint32_t>(t)});
       }
+      tc.flat_first = static_cast<std::uint32_t>(round_segments.size());
+      for (const auto* list : {&round_segments, &flat_segments})
+        for (const Segment& g : *list) {
+          index.push_back(g.vertex);
+          tc.owner.push_back(g.owner);
+          tc.segment_tube.push_back(g.tube);
+        }
       RTCScene sc = rtcNewScene(device);
-      RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
-      rtcSetGeometryIntersectFilterFunction(g, thin_tube_filter);
-      rtcSetGeometryOccludedFilterFunction(g, thin_tube_filter);
-      void* vb = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 16, xyzr.size() / 4);
-      std::memcpy(vb, xyzr.data(), xyzr.size() * sizeof(float));
-      void* ib = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, 4, index.size());
-      std::memcpy(ib, index.data(), index.size() * 4);
-      rtcCommitGeometry(g);
-      rtcAttachGeometry(sc, g);
-      rtcReleaseGeometry(g);
+      for (unsigned geom = 0; geom < 2; ++geom) {
+        const std::size_t first = geom == 0 ? 0 : tc.flat_first, end = geom == 0 ? tc.flat_first : index.size();
+        if (first == end) continue;
+        RTCGeometry g = rtcNewGeometry(device, geom == 0 ? RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE
+                                                         : RTC_GEOMETRY_TYPE_FLAT_LINEAR_CURVE);
+        rtcSetGeometryIntersectFilterFunction(g, thin_tube_filter);
+        rtcSetGeometryOccludedFilterFunction(g, thin_tube_filter);
+        void* vb = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 16, xyzr.size() / 4);
+        std::memcpy(vb, xyzr.data(), xyzr.size() * sizeof(float));
+        void* ib = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, 4, end - first);
+        std::memcpy(ib, index.data() + first, (end - first) * 4);
+        rtcCommitGeometry(g);
+        rtcAttachGeometryByID(sc, g, geom);
+        rtcReleaseGeometry(g);
+      }
       rtcCommitScene(sc);
       if (tc.scene) rtcReleaseScene(tc.scene);
       tc.scene = sc;
@@ -954,7 +982,7 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
   const TubeCache& tc = tube_cache;
   const bool widened = tc.min_px > 0.0f && tc.segments > 0;
   const ThinTubes thin{tc.drawn_radius.data(), tc.segment_vertex.data(), tc.radius.data(), tc.segment_tube.data(),
-                       tc.segment_mt.data()};
+                       tc.segment_mt.data(), tc.flat_first};
   std::array<ThinHits, kPacket> met;
   TubeContext ctx, ao_ctx;
   init_context(ctx, widened ? &thin : nullptr, met.data());
@@ -1057,7 +1085,7 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
           break;
         case EntryKind::Group: q.k = groups[e.index]->owner[rh.hit.primID[l]]; break;
         case EntryKind::Dynamic: q.k = dyn_owner[rh.hit.primID[l]]; break;
-        case EntryKind::Tube: q.k = tube_cache.segment_tube[rh.hit.primID[l]]; break;
+        case EntryKind::Tube: q.k = tube_cache.segment_tube[tube_cache.segment(rh.hit.geomID[l], rh.hit.primID[l])]; break;
       }
       const Vec3& dir = cs[l].dir;
       n = glm::length(n) > 0.0f ? glm::normalize(n) : -dir;
@@ -1168,8 +1196,31 @@ bool Renderer::Impl::blend_thin_tubes(const RTCRayHit8& rh, int m, const CameraS
       const std::uint32_t t = tc.segment_tube[it->segment];
       const std::uint32_t v = tc.segment_vertex[it->segment];
       const float coverage = tc.radius[t] / (tc.drawn_radius[v] + it->u * (tc.drawn_radius[v + 1] - tc.drawn_radius[v]));
-      Vec3 n = glm::length(it->ng) > 0.0f ? glm::normalize(it->ng) : -dir;
-      if (glm::dot(n, dir) > 0.0f) n = -n;
+      Vec3 n;
+      if (it->segment >= tc.flat_first) {
+        // A ribbon: the round tube's normal at the hit's place across it.
+        const Vec3 a0 = tc.vertex[v], a1 = tc.vertex[v + 1];
+        Vec3 axis = a1 - a0;
+        const float len = glm::length(axis);
+        axis = len > 0.0f ? axis / len : Vec3(0.0f, 0.0f, 1.0f);
+        Vec3 side = glm::cross(dir, axis);
+        const float ls = glm::length(side);
+        Vec3 facing = -dir - glm::dot(-dir, axis) * axis;
+        const float lf = glm::length(facing);
+        if (ls > 1e-6f && lf > 1e-6f) {
+          side /= ls;
+          facing /= lf;
+          const Vec3 p = cs[l].org + dir * it->t, on_axis = a0 + it->u * (a1 - a0);
+          const float drawn = tc.drawn_radius[v] + it->u * (tc.drawn_radius[v + 1] - tc.drawn_radius[v]);
+          const float across = std::clamp(glm::dot(p - on_axis, side) / drawn, -1.0f, 1.0f);
+          n = across * side + std::sqrt(std::max(0.0f, 1.0f - across * across)) * facing;
+        } else {
+          n = -dir;
+        }
+      } else {
+        n = glm::length(it->ng) > 0.0f ? glm::normalize(it->ng) : -dir;
+        if (glm::dot(n, dir) > 0.0f) n = -n;
+      }
       Vec3 glow;
       Vec3 c = shade_surface(tc.owners, t, true, n, it->t, 1.0f, light, glow);
       over_c[l] += weight[l] * coverage * c;
@@ -1280,7 +1331,7 @@ std::int64_t Renderer::pick(int x, int y, int width, int height) const {
     case EntryKind::Instance: k = e.index; break;
     case EntryKind::Group: k = impl_->groups[e.index]->owner[rh.hit.primID]; break;
     case EntryKind::Dynamic: k = impl_->dyn_owner[rh.hit.primID]; break;
-    case EntryKind::Tube: k = impl_->tube_cache.owner[rh.hit.primID]; break;
+    case EntryKind::Tube: k = impl_->tube_cache.owner[impl_->tube_cache.segment(rh.hit.geomID, rh.hit.primID)]; break;
   }
   if (k >= 0 && !impl_->shown_from.empty()) k = static_cast<std::int64_t>(impl_->shown_from[static_cast<std::size_t>(k)]);
   return k;
