@@ -418,7 +418,11 @@ struct Renderer::Impl {
     // the round tubes' (geometry 0) in the per-segment arrays.
     std::uint32_t flat_first = 0;
     std::vector<Vec3> vertex;  // per control point
-    std::uint32_t segment(unsigned geom, unsigned prim) const { return geom == 1 ? flat_first + prim : prim; }
+    // The view of these arrays that the filters and the blending read.
+    ThinTubes thin() const {
+      return {drawn_radius.data(), segment_vertex.data(), radius.data(), segment_tube.data(), segment_mt.data(),
+              flat_first};
+    }
     std::vector<float> radius;                  // per tube
     float min_px = 0.0f, px_angle = 0.0f;       // what the widening was built for: width, pixel angle,
     Vec3 eye{0.0f};                             // camera position
@@ -981,8 +985,7 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
   const float ty = half_tan, tx = ty * static_cast<float>(w) / static_cast<float>(h);
   const TubeCache& tc = tube_cache;
   const bool widened = tc.min_px > 0.0f && tc.segments > 0;
-  const ThinTubes thin{tc.drawn_radius.data(), tc.segment_vertex.data(), tc.radius.data(), tc.segment_tube.data(),
-                       tc.segment_mt.data(), tc.flat_first};
+  const ThinTubes thin = tc.thin();
   std::array<ThinHits, kPacket> met;
   TubeContext ctx, ao_ctx;
   init_context(ctx, widened ? &thin : nullptr, met.data());
@@ -1085,7 +1088,7 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
           break;
         case EntryKind::Group: q.k = groups[e.index]->owner[rh.hit.primID[l]]; break;
         case EntryKind::Dynamic: q.k = dyn_owner[rh.hit.primID[l]]; break;
-        case EntryKind::Tube: q.k = tube_cache.segment_tube[tube_cache.segment(rh.hit.geomID[l], rh.hit.primID[l])]; break;
+        case EntryKind::Tube: q.k = tube_cache.segment_tube[thin.segment(rh.hit.geomID[l], rh.hit.primID[l])]; break;
       }
       const Vec3& dir = cs[l].dir;
       n = glm::length(n) > 0.0f ? glm::normalize(n) : -dir;
@@ -1195,7 +1198,7 @@ bool Renderer::Impl::blend_thin_tubes(const RTCRayHit8& rh, int m, const CameraS
     for (auto it = h.hit.begin(); it != end; ++it) {
       const std::uint32_t t = tc.segment_tube[it->segment];
       const std::uint32_t v = tc.segment_vertex[it->segment];
-      const float coverage = tc.radius[t] / (tc.drawn_radius[v] + it->u * (tc.drawn_radius[v + 1] - tc.drawn_radius[v]));
+      const float coverage = tc.thin().coverage(it->segment, it->u);
       Vec3 n;
       if (it->segment >= tc.flat_first) {
         // A ribbon: the round tube's normal at the hit's place across it.
@@ -1331,7 +1334,7 @@ std::int64_t Renderer::pick(int x, int y, int width, int height) const {
     case EntryKind::Instance: k = e.index; break;
     case EntryKind::Group: k = impl_->groups[e.index]->owner[rh.hit.primID]; break;
     case EntryKind::Dynamic: k = impl_->dyn_owner[rh.hit.primID]; break;
-    case EntryKind::Tube: k = impl_->tube_cache.owner[impl_->tube_cache.segment(rh.hit.geomID, rh.hit.primID)]; break;
+    case EntryKind::Tube: k = impl_->tube_cache.owner[impl_->tube_cache.thin().segment(rh.hit.geomID, rh.hit.primID)]; break;
   }
   if (k >= 0 && !impl_->shown_from.empty()) k = static_cast<std::int64_t>(impl_->shown_from[static_cast<std::size_t>(k)]);
   return k;
