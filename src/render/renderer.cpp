@@ -1055,7 +1055,8 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
         rh.ray.time[l] = cs[l].time;
       }
     }
-    for (ThinHits& t : met) t.count = 0, t.overflow = false;
+    if (widened)
+      for (ThinHits& t : met) t.count = 0, t.overflow = false;
     rtcIntersect8(valid, top, &ctx.base, &rh);
     std::array<float, kPacket> weight;  // of the hit in rh, behind the widened tubes in front of it
     std::array<Vec3, kPacket> over_c, over_e;
