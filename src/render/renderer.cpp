@@ -159,10 +159,11 @@ struct ThinTubes {
   const std::int32_t* segment_mt;
   std::uint32_t flat_first;  // the segments of geometry 1 (flat ribbons) follow the round ones
   std::uint32_t segment(unsigned geom, unsigned prim) const { return geom == 1 ? flat_first + prim : prim; }
-  float coverage(std::uint32_t seg, float u) const {
+  float drawn(std::uint32_t seg, float u) const {  // the drawn radius at u along the segment
     const std::uint32_t v = segment_vertex[seg];
-    return radius[segment_tube[seg]] / (drawn_radius[v] + u * (drawn_radius[v + 1] - drawn_radius[v]));
+    return drawn_radius[v] + u * (drawn_radius[v + 1] - drawn_radius[v]);
   }
+  float coverage(std::uint32_t seg, float u) const { return radius[segment_tube[seg]] / drawn(seg, u); }
 };
 
 // The context of the renderer's queries. With `tubes` set, a hit on a tube drawn wider than it is goes to
@@ -200,6 +201,17 @@ void thin_tube_filter(const RTCFilterFunctionNArguments* args) {
     }
     args->valid[i] = 0;
   }
+}
+
+// A hit's geometric normal, unit length and facing back along the ray (dir).
+[[gnu::always_inline]] inline Vec3 facing_normal(Vec3 ng, Vec3 dir) {
+  Vec3 n = glm::length(ng) > 0.0f ? glm::normalize(ng) : -dir;
+  return glm::dot(n, dir) > 0.0f ? -n : n;
+}
+
+// The angle one pixel spans vertically (rad, small-angle): nm per pixel per nm of depth.
+float pixel_angle(const Camera& cam, const RenderSettings& s) {
+  return 2.0f * std::tan(0.5f * cam.fov_y_rad) / static_cast<float>(s.height);
 }
 
 // 3x4 column-major matrix of a rigid transform, translated by `offset`.
@@ -666,7 +678,7 @@ void Renderer::Impl::tube_points(Members& m) const {
 bool Renderer::Impl::TubeCache::widths_fit(const Camera& cam, const RenderSettings& s) const {
   if (s.tube_min_width_px != min_px) return false;
   if (min_px <= 0.0f) return true;  // true widths: nothing depends on the camera
-  float angle = 2.0f * std::tan(0.5f * cam.fov_y_rad) / static_cast<float>(s.height);
+  float angle = pixel_angle(cam, s);
   return std::abs(angle - px_angle) <= 0.1f * px_angle && glm::distance(cam.position, eye) <= 0.25f * reach;
 }
 
@@ -787,7 +799,7 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
         for (std::size_t i = b; i < e; ++i) tube_points(*tubes[i]);
       });
       tc.min_px = s.tube_min_width_px;
-      tc.px_angle = 2.0f * std::tan(0.5f * cam.fov_y_rad) / static_cast<float>(s.height);
+      tc.px_angle = pixel_angle(cam, s);
       tc.eye = cam.position;
       Vec3 lo(1e30f), hi(-1e30f);
       for (const Members* m : tubes) lo = glm::min(lo, m->lo), hi = glm::max(hi, m->hi);
@@ -1092,8 +1104,7 @@ void Renderer::Impl::shade_packet(std::size_t x0, std::size_t y, int m, int w, i
         case EntryKind::Tube: q.k = tube_cache.segment_tube[thin.segment(rh.hit.geomID[l], rh.hit.primID[l])]; break;
       }
       const Vec3& dir = cs[l].dir;
-      n = glm::length(n) > 0.0f ? glm::normalize(n) : -dir;
-      if (glm::dot(n, dir) > 0.0f) n = -n;
+      n = facing_normal(n, dir);
       q.n = n;
       q.dist = rh.ray.tfar[l];
       q.p = cs[l].org + dir * q.dist;
@@ -1188,6 +1199,7 @@ bool Renderer::Impl::blend_thin_tubes(const RTCRayHit8& rh, int m, const CameraS
                                       std::array<ThinHits, kPacket>& met, Vec3 light, float* weight, Vec3* over_c,
                                       Vec3* over_e) const {
   const TubeCache& tc = tube_cache;
+  const ThinTubes thin = tc.thin();
   bool any = false;
   for (int l = 0; l < m; ++l) {
     ThinHits& h = met[static_cast<std::size_t>(l)];
@@ -1199,7 +1211,7 @@ bool Renderer::Impl::blend_thin_tubes(const RTCRayHit8& rh, int m, const CameraS
     for (auto it = h.hit.begin(); it != end; ++it) {
       const std::uint32_t t = tc.segment_tube[it->segment];
       const std::uint32_t v = tc.segment_vertex[it->segment];
-      const float coverage = tc.thin().coverage(it->segment, it->u);
+      const float coverage = thin.coverage(it->segment, it->u);
       Vec3 n;
       if (it->segment >= tc.flat_first) {
         // A ribbon: the round tube's normal at the hit's place across it.
@@ -1215,15 +1227,13 @@ bool Renderer::Impl::blend_thin_tubes(const RTCRayHit8& rh, int m, const CameraS
           side /= ls;
           facing /= lf;
           const Vec3 p = cs[l].org + dir * it->t, on_axis = a0 + it->u * (a1 - a0);
-          const float drawn = tc.drawn_radius[v] + it->u * (tc.drawn_radius[v + 1] - tc.drawn_radius[v]);
-          const float across = std::clamp(glm::dot(p - on_axis, side) / drawn, -1.0f, 1.0f);
+          const float across = std::clamp(glm::dot(p - on_axis, side) / thin.drawn(it->segment, it->u), -1.0f, 1.0f);
           n = across * side + std::sqrt(std::max(0.0f, 1.0f - across * across)) * facing;
         } else {
           n = -dir;
         }
       } else {
-        n = glm::length(it->ng) > 0.0f ? glm::normalize(it->ng) : -dir;
-        if (glm::dot(n, dir) > 0.0f) n = -n;
+        n = facing_normal(it->ng, dir);
       }
       Vec3 glow;
       Vec3 c = shade_surface(tc.owners, t, true, n, it->t, 1.0f, light, glow);
