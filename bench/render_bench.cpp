@@ -136,8 +136,9 @@ int main(int argc, char** argv) {
         RgbImage img = renderer.render(frame, v.camera, f);
         final_s = fmt::format("{:.2f}", now_s() - a);
         const RenderStats& fs = renderer.stats();
-        final_build = fmt::format("; final frame's view built in {:.2f} s, {} of {} groups rebuilt, {} spheres in groups",
-                                  fs.build_s, fs.groups_rebuilt, fs.groups, fs.group_spheres);
+        final_build = fmt::format(
+            "; final frame's view built in {:.2f} s, {} groups through {} new sphere scenes, {} spheres in groups",
+            fs.build_s, fs.groups, fs.group_scenes_built, fs.group_spheres);
         write_png(fmt::format("bench-{}-{}.png", name, v.name == "close up" ? "close" : v.name), img);
       }
       const RenderStats& st = renderer.stats();

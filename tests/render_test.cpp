@@ -260,28 +260,37 @@ float hue_of(const std::uint8_t* p) {
   return 60.0f * h;
 }
 
-TEST(Render, CloseUpColoursFollowTheModel) {
-  // Pink alpha, yellow GTP-beta, blue GDP-beta: count pixels by hue inside each class's projected mask.
-  Frame f = synthetic_microtubule(20, 6);
-  Renderer r(tubulin_library());
-  RenderSettings s = small_settings(320, 180, 4);
-  RgbImage img = r.render(f, side_view(45.0f, 113.0f), s);
+// Pink alpha, yellow GTP-beta, blue GDP-beta: counts pixels by hue inside each class's projected mask
+// (the instances r picks in its current view of f); each class covers more than `min_pixels` and more
+// than `min_right` of them have its hue.
+void expect_colours_follow_the_model(const Renderer& r, const Frame& f, const RgbImage& img, int min_pixels,
+                                     double min_right) {
   std::array<int, 3> in_mask{}, right_hue{};
-  for (int y = 0; y < s.height; ++y)
-    for (int x = 0; x < s.width; ++x) {
-      std::int64_t k = r.pick(x, y, s.width, s.height);
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      std::int64_t k = r.pick(x, y, img.width, img.height);
       if (k < 0) continue;
       int c = f.subunit[k] == Subunit::Alpha ? 0 : f.nucleotide[k] == Nucleotide::Gtp ? 1 : 2;
-      float h = hue_of(&img.rgb[(static_cast<std::size_t>(y) * s.width + x) * 3]);
+      float h = hue_of(&img.rgb[(static_cast<std::size_t>(y) * img.width + x) * 3]);
       bool ok = c == 0 ? (h >= 290.0f || (h >= 0.0f && h < 15.0f)) : c == 1 ? (h >= 30.0f && h < 75.0f) : (h >= 190.0f && h < 250.0f);
       ++in_mask[c];
       right_hue[c] += ok ? 1 : 0;
     }
   const char* names[] = {"alpha (pink)", "GTP-beta (yellow)", "GDP-beta (blue)"};
   for (int c = 0; c < 3; ++c) {
-    EXPECT_GT(in_mask[c], 300) << names[c];
-    EXPECT_GT(static_cast<double>(right_hue[c]) / std::max(1, in_mask[c]), 0.85) << names[c] << ": " << right_hue[c] << " of " << in_mask[c];
+    EXPECT_GT(in_mask[c], min_pixels) << names[c];
+    EXPECT_GT(static_cast<double>(right_hue[c]) / std::max(1, in_mask[c]), min_right)
+        << names[c] << ": " << right_hue[c] << " of " << in_mask[c];
   }
+}
+
+TEST(Render, CloseUpColoursFollowTheModel) {
+  // Pink alpha, yellow GTP-beta, blue GDP-beta: count pixels by hue inside each class's projected mask.
+  Frame f = synthetic_microtubule(20, 6);
+  Renderer r(tubulin_library());
+  RenderSettings s = small_settings(320, 180, 4);
+  RgbImage img = r.render(f, side_view(45.0f, 113.0f), s);
+  expect_colours_follow_the_model(r, f, img, 300, 0.85);
 }
 
 TEST(Render, BuiltInTubulinCloseUpUsesAtoms) {
@@ -356,7 +365,7 @@ TEST(Render, ACameraMoveGivesTheSameImageAsANewFrame) {
       EXPECT_GT(moved.stats().tube_segments, 0u);
     } else {
       EXPECT_GT(moved.stats().groups + moved.stats().instanced, 0u);
-      EXPECT_EQ(moved.stats().groups_rebuilt, fresh.stats().groups_rebuilt);
+      EXPECT_EQ(moved.stats().group_scenes_built, fresh.stats().group_scenes_built);
     }
   }
 }
@@ -735,12 +744,58 @@ TEST(Render, AssembledGroupsAreCachedAndRebuiltOnlyWhenChanged) {
   RenderSettings s = small_settings(320, 180, 1);
   r.set_frame(f, cam, s);
   ASSERT_GT(r.stats().groups, 2u);
-  EXPECT_EQ(r.stats().groups_rebuilt, r.stats().groups);
+  // A straight microtubule's groups of 32 rows are rigid copies: the full ones share one scene, and a
+  // shorter last one, if drawn, has its own.
+  EXPECT_GE(r.stats().group_scenes_built, 1u);
+  EXPECT_LE(r.stats().group_scenes_built, 2u);
   r.set_frame(f, cam, s);
-  EXPECT_EQ(r.stats().groups_rebuilt, 0u);
-  f.px[200] += 1.0f;  // one assembled monomer moves: only its group is rebuilt
+  EXPECT_EQ(r.stats().group_scenes_built, 0u);
+  // One assembled monomer (protofilament 0, row 100) moves: its group, no longer a copy of the others,
+  // gets a scene of its own; the others keep theirs.
+  f.px[200] += 1.0f;
   r.set_frame(f, cam, s);
-  EXPECT_EQ(r.stats().groups_rebuilt, 1u);
+  EXPECT_EQ(r.stats().group_scenes_built, 1u);
+}
+
+TEST(Render, GroupsThatAreRigidCopiesShareOneSceneAndKeepTheirOwnColours) {
+  // A straight microtubule turned away from the axes, its GTP rows (160-199) in view beside GDP ones,
+  // seen at the beads level. Its groups of 32 rows are rigid copies and share a scene; jittered by
+  // 0.05 nm per monomer (beyond the 0.02 nm shared within), each has its own. The two pictures must
+  // agree but for a few edge pixels, and in the shared one each monomer keeps its own colour.
+  Frame f = synthetic_microtubule(200, 40);
+  const Quat turn = glm::angleAxis(0.7f, glm::normalize(Vec3(1.0f, 2.0f, 0.5f)));
+  RandomStream jitter(11);
+  Frame noisy = f;
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    Transform x = f.transform(k);
+    f.set_transform(k, {turn * x.position, turn * x.rotation});
+    Vec3 d(static_cast<float>(jitter.uniform()), static_cast<float>(jitter.uniform()),
+           static_cast<float>(jitter.uniform()));
+    noisy.set_transform(k, {turn * x.position + 0.05f * (2.0f * d - 1.0f), turn * x.rotation});
+  }
+  const Vec3 target = turn * Vec3(0.0f, 0.0f, 1296.0f);  // the GDP/GTP boundary, between two groups
+  Camera cam = look_at(target + turn * Vec3(300.0f, -40.0f, 0.0f), target, turn * Vec3(0, 0, 1), 1.0f, 0.0f, 0.0f);
+  RenderSettings s = small_settings(480, 270, 4);
+  Renderer shared(tubulin_library()), own(tubulin_library());
+  RgbImage a = shared.render(f, cam, s), b = own.render(noisy, cam, s);
+  ASSERT_GE(shared.stats().groups, 2u);
+  EXPECT_GT(shared.stats().by_lod[static_cast<int>(Lod::Beads)], 0u);
+  if (std::getenv("TUBULE_WRITE_TEST_IMAGES")) {
+    write_png(fs::temp_directory_path() / "shared-groups.png", a);
+    write_png(fs::temp_directory_path() / "own-groups.png", b);
+  }
+  EXPECT_LE(shared.stats().group_scenes_built, 2u);
+  EXPECT_EQ(own.stats().group_scenes_built, own.stats().groups);
+  EXPECT_EQ(shared.stats().group_spheres, own.stats().group_spheres);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.rgb.size(); i += 3) {
+    int d = 0;
+    for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(a.rgb[i + c]) - int(b.rgb[i + c])));
+    differ += d > 24 ? 1u : 0u;
+  }
+  EXPECT_LT(differ, a.rgb.size() / 3 / 50) << "pixels that differ by more than 24 levels";
+  // Each class's hue inside its projected mask, with the instances picked from the shared scenes.
+  expect_colours_follow_the_model(shared, f, a, 500, 0.8);
 }
 
 TEST(Camera, PathPassesThroughItsKeysSmoothly) {

@@ -180,10 +180,11 @@ void add_render_command(CLI::App& app, GlobalOptions& global) {
         ++done;
         if (opts->stats) {
           const RenderStats& st = renderer.stats();
-          fmt::print(stderr, "\nframe {}: {} instances, {} instanced, {} flattened spheres, {} groups ({} rebuilt, {} "
-                             "spheres), {} tube segments, {} culled, built in {:.3f} s\n",
-                     k, st.instances, st.instanced, st.flattened_spheres, st.groups, st.groups_rebuilt, st.group_spheres,
-                     st.tube_segments, st.culled, st.build_s);
+          fmt::print(stderr,
+                     "\nframe {}: {} instances, {} instanced, {} flattened spheres, {} groups ({} sphere scenes built, "
+                     "{} spheres), {} tube segments, {} culled, built in {:.3f} s\n",
+                     k, st.instances, st.instanced, st.flattened_spheres, st.groups, st.group_scenes_built,
+                     st.group_spheres, st.tube_segments, st.culled, st.build_s);
         }
       }
       if (video) video->add(img);

@@ -261,15 +261,29 @@ struct Renderer::Impl {
   std::vector<std::array<RTCScene, kLodCount>> templates;  // lazily built
   float max_radius = 1.0f;
 
-  struct Group {
-    std::uint64_t hash = 0;
-    Lod lod = Lod::Blob;
+  // The spheres of a flattened group (beads or blobs of its monomers) in the frame of its first
+  // monomer. Groups that hold the same molecules in the same arrangement up to a rigid motion, as the
+  // rows of a straight microtubule without lattice noise do, share one: each is an Embree instance of it
+  // placed by its first monomer's transform (bottom-level scenes in the lattice's own frame are also
+  // tighter than in the world's, where the microtubules run at all angles).
+  struct Shape {
     RTCScene scene = nullptr;
-    std::vector<std::uint32_t> owner;  // frame instance of each sphere
-    std::int64_t used = -1;            // set_frame count when last used
+    std::vector<std::uint32_t> ordinal;  // per sphere: its monomer, as an ordinal in the group's runs
+    std::int64_t used = -1;              // build_view count when last used
   };
-  std::unordered_map<std::uint64_t, Group> cache;
+  // Keyed by the group it was made from (its representative: Members::key), that group's content hash
+  // and the level.
+  std::unordered_map<std::uint64_t, Shape> shapes;
   std::int64_t generation = 0;
+  struct Members;
+  // A flattened group of this view (by Entry::index).
+  struct Group {
+    const Shape* shape = nullptr;
+    const Members* members = nullptr;
+    Quat rotation{1.0f, 0.0f, 0.0f, 0.0f};  // of its placement (shape to world)
+    // The frame instance of the shape's ordinal j.
+    std::uint32_t instance(std::uint32_t j) const;
+  };
 
   // Per frame.
   RTCScene top = nullptr;
@@ -280,7 +294,7 @@ struct Renderer::Impl {
   Camera cam;
   RenderSettings s;
   std::vector<Entry> entries;
-  std::vector<Group*> groups;  // by Entry::index
+  std::vector<Group> groups;  // by Entry::index
   std::vector<std::uint32_t> dyn_owner;
   std::vector<int> pf_count;  // by mt
   std::vector<Vec3> tones;    // microtubule_tone by mt (its three pow calls per shaded hit showed in perf)
@@ -306,8 +320,8 @@ struct Renderer::Impl {
     if (top) rtcReleaseScene(top);
     for (Widening& w : tube_cache.widening)
       if (w.scene) rtcReleaseScene(w.scene);
-    for (auto& [k, g] : cache)
-      if (g.scene) rtcReleaseScene(g.scene);
+    for (auto& [k, sh] : shapes)
+      if (sh.scene) rtcReleaseScene(sh.scene);
     for (auto& t : templates)
       for (RTCScene sc : t)
         if (sc) rtcReleaseScene(sc);
@@ -408,6 +422,12 @@ struct Renderer::Impl {
     bool materialized = false;  // every deferred run of it written to the frame
     std::vector<Vec3> tube_pts;
     float tube_radius = 0.0f;
+    // For sharing shapes (read once materialized): each instance's transform in the frame of the first
+    // (`rel`), and a key of the group's make-up: the instances' count, templates, protofilaments and
+    // rows from the group's first row. Groups of equal make-up are compared by `rel`.
+    std::vector<Transform> rel;
+    std::uint64_t makeup = 0;
+    std::uint64_t same_as = 0;  // the shape key this group was last found to match (0: none yet)
     bool deferred() const {
       return std::any_of(runs.begin(), runs.end(), [](const Run& r) { return r.deferred >= 0; });
     }
@@ -490,6 +510,13 @@ struct Renderer::Impl {
   // Writes the deferred runs of these members to the frame.
   void materialize(std::span<Members* const> which);
   std::uint64_t content_hash(Members& m) const;
+  // Fills m.rel, m.makeup and m.content (once per frame; m must be materialized).
+  void arrangement(Members& m) const;
+  // What a shape made from r is keyed by (with the level).
+  static std::uint64_t rep_key(const Members& r) { return mix_hash(r.key, r.content); }
+  // Whether a and b, of one make-up, are rigid copies of one another: each instance's transform in the
+  // frame of the group's first within kShareTolerance.
+  static bool same_arrangement(const Members& a, const Members& b);
   void tube_points(Members& m) const;
   static constexpr int kPacket = 8;  // rays per Embree packet (rtcIntersect8)
   // The colour of a surface point of instance k of `of` (TubeCache::owners for a tube) seen at `dist`
@@ -674,6 +701,57 @@ std::uint64_t Renderer::Impl::content_hash(Members& m) const {
   }
   m.content = h == 0 ? 1 : h;
   return m.content;
+}
+
+void Renderer::Impl::arrangement(Members& m) const {
+  if (!m.rel.empty()) return;
+  content_hash(m);
+  const Frame& f = *frame;
+  const Run& first = m.runs.front();
+  const Transform from_world = f.transform(first.begin).inverse();
+  const std::int32_t row0 = f.row[first.begin];
+  m.rel.resize(m.count);
+  std::uint64_t h = mix_hash(0x7368617065ull, m.count);
+  std::size_t j = 0;
+  each(m, [&](std::uint32_t k) {
+    m.rel[j++] = from_world * f.transform(k);
+    h = mix_hash(h, static_cast<std::uint64_t>(f.template_id[k]) |
+                        (static_cast<std::uint64_t>(f.pf[k] & 0xffff) << 16) |
+                        (static_cast<std::uint64_t>(static_cast<std::uint32_t>(f.row[k] - row0)) << 32));
+  });
+  m.makeup = h;
+}
+
+// How far two groups' arrangements may differ and still share a shape: positions in the first
+// monomer's frame within 0.02 nm (a tenth of an atom's radius; computing them from world coordinates of
+// cell-scale scenes, where a float's step is about 0.002 nm at 15 um, leaves some thousandths), and
+// rotations within about 0.02 degrees (quaternion components within 2e-4).
+constexpr float kSharePositionNm = 0.02f;
+constexpr float kShareQuaternion = 2e-4f;
+
+bool Renderer::Impl::same_arrangement(const Members& a, const Members& b) {
+  if (a.makeup != b.makeup || a.rel.size() != b.rel.size()) return false;
+  for (std::size_t j = 0; j < a.rel.size(); ++j) {
+    const Transform& x = a.rel[j];
+    const Transform& y = b.rel[j];
+    Vec3 d = glm::abs(x.position - y.position);
+    if (std::max({d.x, d.y, d.z}) > kSharePositionNm) return false;
+    const float sign = glm::dot(x.rotation, y.rotation) < 0.0f ? -1.0f : 1.0f;
+    glm::vec4 dq = glm::abs(glm::vec4(x.rotation.w, x.rotation.x, x.rotation.y, x.rotation.z) -
+                            sign * glm::vec4(y.rotation.w, y.rotation.x, y.rotation.y, y.rotation.z));
+    if (std::max({dq.x, dq.y, dq.z, dq.w}) > kShareQuaternion) return false;
+  }
+  return true;
+}
+
+std::uint32_t Renderer::Impl::Group::instance(std::uint32_t j) const {
+  for (const Run& r : members->runs) {
+    const std::uint32_t n = r.end - r.begin;
+    if (j < n) return r.begin + j;
+    j -= n;
+  }
+  TUBULE_CHECK(false);  // an ordinal beyond the group's instances
+  return 0;
 }
 
 // Control points through the centroids of runs of kRowsPerBin rings, and the radius: the monomers'
@@ -865,47 +943,73 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
   // Deferred instances this view reads: those drawn (a tube's colour comes from TubeCache::owners).
   materialize(drawn);
 
-  // Cached groups: content hash over member ids, transforms and templates.
-  std::vector<Group*> rebuild;
-  std::vector<const Members*> rebuild_members;
+  // Flattened groups: each an instance of a shape (Shape), shared by groups that are rigid copies of one
+  // another. A group's representative is the first group of this view, in frame order, with its make-up
+  // and its arrangement (same_arrangement); so the shapes, and the picture, depend on the frame and the
+  // view, not on the views before. A shape is kept while its representative and that one's content stay.
+  parallel_for(flat.size(), 4, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) arrangement(*flat[i].first);
+  });
+  std::unordered_map<std::uint64_t, std::vector<const Members*>> representatives;  // by make-up and level
+  // Shapes new in this view, and the group and level each is made from.
+  std::vector<std::pair<Shape*, std::pair<const Members*, Lod>>> build;
   for (auto& [m, lod] : flat) {
     stats.by_lod[static_cast<int>(lod)] += m->count;
-    std::uint64_t h = mix_hash(static_cast<std::uint64_t>(lod), content_hash(*m));
-    Group& g = cache[m->key];
-    g.used = generation;
-    if (!g.scene || g.hash != h) {
-      g.hash = h;
-      g.lod = lod;
-      rebuild.push_back(&g);
-      rebuild_members.push_back(m);
+    std::vector<const Members*>& reps = representatives[mix_hash(m->makeup, static_cast<std::uint64_t>(lod))];
+    const Members* rep = nullptr;
+    for (const Members* r : reps)
+      if (r == m || m->same_as == rep_key(*r) || same_arrangement(*m, *r)) {
+        rep = r;
+        break;
+      }
+    if (!rep) {
+      rep = m;
+      if (reps.size() < 4) reps.push_back(m);  // groups with lattice noise match none: compare with few
     }
-    groups.push_back(&g);
+    m->same_as = rep_key(*rep);
+    Shape& sh = shapes[mix_hash(m->same_as, static_cast<std::uint64_t>(lod))];
+    if (sh.used != generation && !sh.scene) build.push_back({&sh, {rep, lod}});
+    sh.used = generation;
+    const Run& first = m->runs.front();
+    groups.push_back({&sh, m, Quat(f.qw[first.begin], f.qx[first.begin], f.qy[first.begin], f.qz[first.begin])});
   }
-  parallel_for(rebuild.size(), 1, [&](std::size_t b, std::size_t e) {
+  parallel_for(build.size(), 1, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
-      Group& g = *rebuild[i];
+      Shape& sh = *build[i].first;
+      const auto [rep, lod] = build[i].second;
       std::vector<float> xyzr;
-      g.owner.clear();
-      each(*rebuild_members[i], [&](std::uint32_t k) { append_spheres(f, k, g.lod, xyzr, nullptr, g.owner); });
-      if (g.scene) rtcReleaseScene(g.scene);
-      g.scene = sphere_scene(xyzr, nullptr, RTC_BUILD_QUALITY_MEDIUM);
+      sh.ordinal.clear();
+      std::uint32_t j = 0;
+      each(*rep, [&](std::uint32_t k) {
+        const Transform& x = rep->rel[j];
+        for (const Sphere& p : lib.templates[f.template_id[k]].at(lod)) {
+          Vec3 c = x.apply(p.center_nm);
+          xyzr.insert(xyzr.end(), {c.x, c.y, c.z, p.radius_nm});
+          sh.ordinal.push_back(j);
+        }
+        ++j;
+      });
+      sh.scene = sphere_scene(xyzr, nullptr, RTC_BUILD_QUALITY_MEDIUM);
     }
   });
   stats.groups = groups.size();
-  stats.groups_rebuilt = rebuild.size();
-  static const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+  stats.group_scenes_built = build.size();
   for (std::size_t i = 0; i < groups.size(); ++i) {
-    attach_instance(groups[i]->scene, identity, nullptr, {EntryKind::Group, static_cast<std::uint32_t>(i)});
-    stats.group_spheres += groups[i]->owner.size();
+    const Run& first = groups[i].members->runs.front();
+    float m0[12];
+    transform_matrix(f, first.begin, Vec3(0.0f), m0);
+    attach_instance(groups[i].shape->scene, m0, nullptr, {EntryKind::Group, static_cast<std::uint32_t>(i)});
+    stats.group_spheres += groups[i].shape->ordinal.size();
   }
-  for (auto it = cache.begin(); it != cache.end();) {  // forget groups not seen this frame
+  for (auto it = shapes.begin(); it != shapes.end();) {  // forget shapes not used in this view
     if (it->second.used != generation) {
       if (it->second.scene) rtcReleaseScene(it->second.scene);
-      it = cache.erase(it);
+      it = shapes.erase(it);
     } else {
       ++it;
     }
   }
+  static const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
 
   // 3. Tubes through the centroids of runs of rings (tube_points), reused while the same groups are
   // tubes of the same frame.
@@ -1218,7 +1322,12 @@ void Renderer::Impl::trace_samples(const std::size_t* xs, std::size_t y, const i
         q.k = e.index;
         n = Quat(f.qw[q.k], f.qx[q.k], f.qy[q.k], f.qz[q.k]) * n;
         break;
-      case EntryKind::Group: q.k = groups[e.index]->owner[rh.hit.primID[l]]; break;
+      case EntryKind::Group: {
+        const Group& g = groups[e.index];
+        q.k = g.instance(g.shape->ordinal[rh.hit.primID[l]]);
+        n = g.rotation * n;
+        break;
+      }
       case EntryKind::Dynamic: q.k = dyn_owner[rh.hit.primID[l]]; break;
       case EntryKind::Tube: q.k = tw.segment_tube[thin.segment(rh.hit.geomID[l], rh.hit.primID[l])]; break;
     }
@@ -1504,7 +1613,11 @@ std::int64_t Renderer::pick(int x, int y, int width, int height) const {
   std::int64_t k = -1;
   switch (e.kind) {
     case EntryKind::Instance: k = e.index; break;
-    case EntryKind::Group: k = impl_->groups[e.index]->owner[rh.hit.primID]; break;
+    case EntryKind::Group: {
+      const Renderer::Impl::Group& g = impl_->groups[e.index];
+      k = g.instance(g.shape->ordinal[rh.hit.primID]);
+      break;
+    }
     case EntryKind::Dynamic: k = impl_->dyn_owner[rh.hit.primID]; break;
     case EntryKind::Tube: {
       const Renderer::Impl::Widening& w = impl_->tube_cache.widening[0];
