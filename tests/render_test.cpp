@@ -744,22 +744,36 @@ TEST(Render, AssembledGroupsAreCachedAndRebuiltOnlyWhenChanged) {
   RenderSettings s = small_settings(320, 180, 1);
   r.set_frame(f, cam, s);
   ASSERT_GT(r.stats().groups, 2u);
-  // A straight microtubule's groups of 32 rows are rigid copies: the full ones share one scene, and a
-  // shorter last one, if drawn, has its own.
+  // A straight microtubule's flattened groups of 8 rows are rigid copies: the full ones share one scene,
+  // and a shorter last one, if drawn, has its own.
   EXPECT_GE(r.stats().group_scenes_built, 1u);
   EXPECT_LE(r.stats().group_scenes_built, 2u);
   r.set_frame(f, cam, s);
   EXPECT_EQ(r.stats().group_scenes_built, 0u);
-  // One assembled monomer (protofilament 0, row 100) moves: its group, no longer a copy of the others,
-  // gets a scene of its own; the others keep theirs.
+  // One assembled monomer (protofilament 0, row 100) moves: its group of 8 rows, no longer a copy of the
+  // others, gets a scene of its own; the others keep theirs.
   f.px[200] += 1.0f;
   r.set_frame(f, cam, s);
   EXPECT_EQ(r.stats().group_scenes_built, 1u);
 }
 
+TEST(Render, AGroupSeenAlongItsLengthIsCoarserAtItsFarEnd) {
+  // One group of 32 rows (255 nm) seen from 150 nm beyond its end, along its axis: its nearest rows
+  // project at the beads level, its farthest below it (blobs). The level is chosen per 8 rows.
+  Frame f = synthetic_microtubule(32, 0, 0);
+  Renderer r(tubulin_library());
+  Camera cam = look_at({0.0f, 0.0f, -150.0f}, {0.0f, 0.0f, 100.0f}, {0, 1, 0}, 1.0f, 0.0f, 0.0f);
+  RenderSettings s = small_settings(320, 180, 1);
+  r.set_frame(f, cam, s);
+  EXPECT_EQ(r.stats().groups, 4u);
+  EXPECT_GT(r.stats().by_lod[static_cast<int>(Lod::Beads)], 0u);
+  EXPECT_GT(r.stats().by_lod[static_cast<int>(Lod::Blob)], 0u);
+  EXPECT_EQ(r.stats().by_lod[static_cast<int>(Lod::Beads)] + r.stats().by_lod[static_cast<int>(Lod::Blob)], f.size());
+}
+
 TEST(Render, GroupsThatAreRigidCopiesShareOneSceneAndKeepTheirOwnColours) {
   // A straight microtubule turned away from the axes, its GTP rows (160-199) in view beside GDP ones,
-  // seen at the beads level. Its groups of 32 rows are rigid copies and share a scene; jittered by
+  // seen at the beads level. Its groups of 8 rows are rigid copies and share a scene; jittered by
   // 0.05 nm per monomer (beyond the 0.02 nm shared within), each has its own. The two pictures must
   // agree but for a few edge pixels, and in the shared one each monomer keeps its own colour.
   Frame f = synthetic_microtubule(200, 40);

@@ -100,6 +100,9 @@ namespace {
 
 constexpr int kRowsPerGroup = 32;  // a run of rings cached as one bottom-level scene
 constexpr int kRowsPerBin = 8;     // tube control points: one per 8 rings (~65 nm)
+// A group's bins of kRowsPerBin rows are also what is flattened and shared (Renderer::Impl::Shape), each
+// at its own level of detail: the far end of a group seen along its length is coarser than its near end.
+constexpr int kBinsPerGroup = kRowsPerGroup / kRowsPerBin;
 
 enum class EntryKind : std::uint8_t { Instance, Group, Dynamic, Tube };
 struct Entry {
@@ -261,25 +264,26 @@ struct Renderer::Impl {
   std::vector<std::array<RTCScene, kLodCount>> templates;  // lazily built
   float max_radius = 1.0f;
 
-  // The spheres of a flattened group (beads or blobs of its monomers) in the frame of its first
-  // monomer. Groups that hold the same molecules in the same arrangement up to a rigid motion, as the
+  // The spheres of a flattened bin of a group (beads or blobs of its monomers) in the frame of its first
+  // monomer. Bins that hold the same molecules in the same arrangement up to a rigid motion, as the
   // rows of a straight microtubule without lattice noise do, share one: each is an Embree instance of it
   // placed by its first monomer's transform (bottom-level scenes in the lattice's own frame are also
   // tighter than in the world's, where the microtubules run at all angles).
   struct Shape {
     RTCScene scene = nullptr;
-    std::vector<std::uint32_t> ordinal;  // per sphere: its monomer, as an ordinal in the group's runs
+    std::vector<std::uint32_t> ordinal;  // per sphere: its monomer, as an ordinal in the bin
     std::int64_t used = -1;              // build_view count when last used
   };
-  // Keyed by the group it was made from (its representative: Members::key), that group's content hash
-  // and the level.
+  // Keyed by the group and bin it was made from (its representative), that group's content hash and the
+  // level.
   std::unordered_map<std::uint64_t, Shape> shapes;
   std::int64_t generation = 0;
   struct Members;
-  // A flattened group of this view (by Entry::index).
+  // A flattened bin of a group, in this view (by Entry::index).
   struct Group {
     const Shape* shape = nullptr;
     const Members* members = nullptr;
+    int bin = 0;
     Quat rotation{1.0f, 0.0f, 0.0f, 0.0f};  // of its placement (shape to world)
     // The frame instance of the shape's ordinal j.
     std::uint32_t instance(std::uint32_t j) const;
@@ -413,8 +417,9 @@ struct Renderer::Impl {
     Vec3 lo{1e30f}, hi{-1e30f};
     // Made in the same pass as the bounds, for tube_points: per bin of kRowsPerBin rows the sum and
     // count of positions, and the first and second moments of all positions (nm, nm^2).
-    std::array<DVec3, kRowsPerGroup / kRowsPerBin> bin_sum{};
-    std::array<int, kRowsPerGroup / kRowsPerBin> bin_count{};
+    std::array<DVec3, kBinsPerGroup> bin_sum{};
+    std::array<int, kBinsPerGroup> bin_count{};
+    std::array<Vec3, kBinsPerGroup> bin_lo, bin_hi;  // bounds of each bin's positions
     DVec3 sum{0.0};
     std::array<double, 6> second{};  // xx, yy, zz, xy, xz, yz
     std::uint64_t content = 0;  // hash of ids, transforms and templates (0: not yet computed)
@@ -422,12 +427,14 @@ struct Renderer::Impl {
     bool materialized = false;  // every deferred run of it written to the frame
     std::vector<Vec3> tube_pts;
     float tube_radius = 0.0f;
-    // For sharing shapes (read once materialized): each instance's transform in the frame of the first
-    // (`rel`), and a key of the group's make-up: the instances' count, templates, protofilaments and
-    // rows from the group's first row. Groups of equal make-up are compared by `rel`.
+    // For sharing shapes, per bin (made once materialized, by arrangement()): its instances, as
+    // ordinals in the runs; each one's transform in the frame of the bin's first (`rel`, by ordinal);
+    // and a key of the bin's make-up: the instances' count, templates, protofilaments and rows from the
+    // bin's first. Bins of equal make-up are compared by `rel`.
+    std::array<std::vector<std::uint32_t>, kBinsPerGroup> bin_members;
     std::vector<Transform> rel;
-    std::uint64_t makeup = 0;
-    std::uint64_t same_as = 0;  // the shape key this group was last found to match (0: none yet)
+    std::array<std::uint64_t, kBinsPerGroup> makeup{};
+    std::array<std::uint64_t, kBinsPerGroup> same_as{};  // the representative each bin last matched (0: none)
     bool deferred() const {
       return std::any_of(runs.begin(), runs.end(), [](const Run& r) { return r.deferred >= 0; });
     }
@@ -510,13 +517,17 @@ struct Renderer::Impl {
   // Writes the deferred runs of these members to the frame.
   void materialize(std::span<Members* const> which);
   std::uint64_t content_hash(Members& m) const;
-  // Fills m.rel, m.makeup and m.content (once per frame; m must be materialized).
+  // Fills m.bin_members, m.rel, m.makeup and m.content (once per frame; m must be materialized).
   void arrangement(Members& m) const;
-  // What a shape made from r is keyed by (with the level).
-  static std::uint64_t rep_key(const Members& r) { return mix_hash(r.key, r.content); }
-  // Whether a and b, of one make-up, are rigid copies of one another: each instance's transform in the
-  // frame of the group's first within kShareTolerance.
-  static bool same_arrangement(const Members& a, const Members& b);
+  // What a shape made from bin b of r is keyed by (with the level).
+  static std::uint64_t rep_key(const Members& r, int b) {
+    return mix_hash(mix_hash(r.key, r.content), static_cast<std::uint64_t>(b));
+  }
+  // Whether bin a of x and bin b of y, of one make-up, are rigid copies of one another: each instance's
+  // transform in the frame of the bin's first within kSharePositionNm and kShareQuaternion.
+  static bool same_arrangement(const Members& x, int a, const Members& y, int b);
+  // The frame instance of ordinal j of m's runs.
+  static std::uint32_t instance_of(const Members& m, std::uint32_t j);
   void tube_points(Members& m) const;
   static constexpr int kPacket = 8;  // rays per Embree packet (rtcIntersect8)
   // The colour of a surface point of instance k of `of` (TubeCache::owners for a tube) seen at `dist`
@@ -627,7 +638,9 @@ void Renderer::Impl::prepare(const Frame& f) {
     for (std::size_t i = b; i < e; ++i) {
       Members& m = members[i];
       const int row0 = static_cast<int>(m.key & 0xffffffffu) * kRowsPerGroup;
-      constexpr int bins = kRowsPerGroup / kRowsPerBin;
+      constexpr int bins = kBinsPerGroup;
+      m.bin_lo.fill(Vec3(1e30f));
+      m.bin_hi.fill(Vec3(-1e30f));
       each_position(m, [&](const Vec3& p, int row) {
         m.lo = glm::min(m.lo, p);
         m.hi = glm::max(m.hi, p);
@@ -635,6 +648,8 @@ void Renderer::Impl::prepare(const Frame& f) {
         DVec3 d(p);
         m.bin_sum[static_cast<std::size_t>(bin)] += d;
         ++m.bin_count[static_cast<std::size_t>(bin)];
+        m.bin_lo[static_cast<std::size_t>(bin)] = glm::min(m.bin_lo[static_cast<std::size_t>(bin)], p);
+        m.bin_hi[static_cast<std::size_t>(bin)] = glm::max(m.bin_hi[static_cast<std::size_t>(bin)], p);
         m.sum += d;
         m.second[0] += d.x * d.x, m.second[1] += d.y * d.y, m.second[2] += d.z * d.z;
         m.second[3] += d.x * d.y, m.second[4] += d.x * d.z, m.second[5] += d.y * d.z;
@@ -707,45 +722,64 @@ void Renderer::Impl::arrangement(Members& m) const {
   if (!m.rel.empty()) return;
   content_hash(m);
   const Frame& f = *frame;
-  const Run& first = m.runs.front();
-  const Transform from_world = f.transform(first.begin).inverse();
-  const std::int32_t row0 = f.row[first.begin];
-  m.rel.resize(m.count);
-  std::uint64_t h = mix_hash(0x7368617065ull, m.count);
-  std::size_t j = 0;
+  const int row0 = static_cast<int>(m.key & 0xffffffffu) * kRowsPerGroup;
+  std::vector<std::uint32_t> instance;
+  instance.reserve(m.count);
   each(m, [&](std::uint32_t k) {
-    m.rel[j++] = from_world * f.transform(k);
-    h = mix_hash(h, static_cast<std::uint64_t>(f.template_id[k]) |
-                        (static_cast<std::uint64_t>(f.pf[k] & 0xffff) << 16) |
-                        (static_cast<std::uint64_t>(static_cast<std::uint32_t>(f.row[k] - row0)) << 32));
+    const int bin = std::clamp((f.row[k] - row0) / kRowsPerBin, 0, kBinsPerGroup - 1);
+    m.bin_members[static_cast<std::size_t>(bin)].push_back(static_cast<std::uint32_t>(instance.size()));
+    instance.push_back(k);
   });
-  m.makeup = h;
+  m.rel.resize(m.count);
+  for (std::size_t b = 0; b < m.bin_members.size(); ++b) {
+    const std::vector<std::uint32_t>& in = m.bin_members[b];
+    std::uint64_t h = mix_hash(0x7368617065ull, in.size());
+    if (!in.empty()) {
+      const std::uint32_t first = instance[in.front()];
+      const Transform from_world = f.transform(first).inverse();
+      for (std::uint32_t j : in) {
+        const std::uint32_t k = instance[j];
+        m.rel[j] = from_world * f.transform(k);
+        h = mix_hash(h, static_cast<std::uint64_t>(f.template_id[k]) |
+                            (static_cast<std::uint64_t>(f.pf[k] & 0xffff) << 16) |
+                            (static_cast<std::uint64_t>(static_cast<std::uint32_t>(f.row[k] - f.row[first])) << 32));
+      }
+    }
+    m.makeup[b] = h;
+  }
 }
 
-// How far two groups' arrangements may differ and still share a shape: positions in the first
+// How far two bins' arrangements may differ and still share a shape: positions in the first
 // monomer's frame within 0.02 nm (a tenth of an atom's radius; computing them from world coordinates of
 // cell-scale scenes, where a float's step is about 0.002 nm at 15 um, leaves some thousandths), and
 // rotations within about 0.02 degrees (quaternion components within 2e-4).
 constexpr float kSharePositionNm = 0.02f;
 constexpr float kShareQuaternion = 2e-4f;
 
-bool Renderer::Impl::same_arrangement(const Members& a, const Members& b) {
-  if (a.makeup != b.makeup || a.rel.size() != b.rel.size()) return false;
-  for (std::size_t j = 0; j < a.rel.size(); ++j) {
-    const Transform& x = a.rel[j];
-    const Transform& y = b.rel[j];
-    Vec3 d = glm::abs(x.position - y.position);
+bool Renderer::Impl::same_arrangement(const Members& x, int a, const Members& y, int b) {
+  const std::vector<std::uint32_t>& xs = x.bin_members[static_cast<std::size_t>(a)];
+  const std::vector<std::uint32_t>& ys = y.bin_members[static_cast<std::size_t>(b)];
+  if (x.makeup[static_cast<std::size_t>(a)] != y.makeup[static_cast<std::size_t>(b)] || xs.size() != ys.size())
+    return false;
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    const Transform& p = x.rel[xs[i]];
+    const Transform& q = y.rel[ys[i]];
+    Vec3 d = glm::abs(p.position - q.position);
     if (std::max({d.x, d.y, d.z}) > kSharePositionNm) return false;
-    const float sign = glm::dot(x.rotation, y.rotation) < 0.0f ? -1.0f : 1.0f;
-    glm::vec4 dq = glm::abs(glm::vec4(x.rotation.w, x.rotation.x, x.rotation.y, x.rotation.z) -
-                            sign * glm::vec4(y.rotation.w, y.rotation.x, y.rotation.y, y.rotation.z));
+    const float sign = glm::dot(p.rotation, q.rotation) < 0.0f ? -1.0f : 1.0f;
+    glm::vec4 dq = glm::abs(glm::vec4(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z) -
+                            sign * glm::vec4(q.rotation.w, q.rotation.x, q.rotation.y, q.rotation.z));
     if (std::max({dq.x, dq.y, dq.z, dq.w}) > kShareQuaternion) return false;
   }
   return true;
 }
 
-std::uint32_t Renderer::Impl::Group::instance(std::uint32_t j) const {
-  for (const Run& r : members->runs) {
+std::uint32_t Renderer::Impl::Group::instance(std::uint32_t i) const {
+  return instance_of(*members, members->bin_members[static_cast<std::size_t>(bin)][i]);
+}
+
+std::uint32_t Renderer::Impl::instance_of(const Members& m, std::uint32_t j) {
+  for (const Run& r : m.runs) {
     const std::uint32_t n = r.end - r.begin;
     if (j < n) return r.begin + j;
     j -= n;
@@ -915,9 +949,9 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
   const Frustum frustum = make_frustum(cam, aspect);
   const float margin = s.ao_distance_nm + cam.aperture_nm;
 
-  // 2. Per group: culled, a tube, flattened (cached) or its members instanced one by one.
-  std::vector<std::uint32_t> close;  // instances that choose their own level
-  std::vector<std::pair<Members*, Lod>> flat;
+  // 2. Per group: culled, a tube, or drawn; per bin of a drawn group: flattened (a shared shape) or its
+  // members instanced one by one, at the level of its nearest monomer.
+  std::vector<std::uint32_t> close;    // instances that choose their own level
   std::vector<Members*> tubes, drawn;  // drawn: flattened or instanced, so read from the frame
   for (Members& m : members) {
     Vec3 c = 0.5f * (m.lo + m.hi);
@@ -931,73 +965,102 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
       tubes.push_back(&m);
       continue;
     }
-    Lod lod = choose_lod(px, s.lod);
     drawn.push_back(&m);
-    if (lod == Lod::Blob || lod == Lod::Beads) {
-      flat.push_back({&m, lod});
-    } else {
-      each(m, [&](std::uint32_t k) { close.push_back(k); });
+  }
+  // Deferred instances this view reads: those drawn (a tube's colour comes from TubeCache::owners).
+  materialize(drawn);
+  parallel_for(drawn.size(), 4, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) arrangement(*drawn[i]);
+  });
+  struct FlatBin {
+    Members* m;
+    int bin;
+    Lod lod;
+  };
+  std::vector<FlatBin> flat;
+  for (Members* m : drawn) {
+    for (int b = 0; b < kBinsPerGroup; ++b) {
+      const std::vector<std::uint32_t>& in = m->bin_members[static_cast<std::size_t>(b)];
+      if (in.empty()) continue;
+      // The bin's nearest monomer centre is no nearer than its bounds' centre less their half diagonal.
+      const Vec3 lo = m->bin_lo[static_cast<std::size_t>(b)], hi = m->bin_hi[static_cast<std::size_t>(b)];
+      const float near = depth(0.5f * (lo + hi)) - 0.5f * glm::length(hi - lo) - max_radius;
+      Lod lod = choose_lod(projected_px(std::max(near, 1e-3f), max_radius), s.lod);
+      if (lod == Lod::Blob || lod == Lod::Beads) {
+        flat.push_back({m, b, lod});
+      } else {
+        for (std::uint32_t j : in) close.push_back(instance_of(*m, j));
+      }
     }
   }
   close.insert(close.end(), dynamic.begin(), dynamic.end());
-  // Deferred instances this view reads: those drawn (a tube's colour comes from TubeCache::owners).
-  materialize(drawn);
 
-  // Flattened groups: each an instance of a shape (Shape), shared by groups that are rigid copies of one
-  // another. A group's representative is the first group of this view, in frame order, with its make-up
-  // and its arrangement (same_arrangement); so the shapes, and the picture, depend on the frame and the
-  // view, not on the views before. A shape is kept while its representative and that one's content stay.
-  parallel_for(flat.size(), 4, [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) arrangement(*flat[i].first);
-  });
-  std::unordered_map<std::uint64_t, std::vector<const Members*>> representatives;  // by make-up and level
-  // Shapes new in this view, and the group and level each is made from.
-  std::vector<std::pair<Shape*, std::pair<const Members*, Lod>>> build;
-  for (auto& [m, lod] : flat) {
-    stats.by_lod[static_cast<int>(lod)] += m->count;
-    std::vector<const Members*>& reps = representatives[mix_hash(m->makeup, static_cast<std::uint64_t>(lod))];
-    const Members* rep = nullptr;
-    for (const Members* r : reps)
-      if (r == m || m->same_as == rep_key(*r) || same_arrangement(*m, *r)) {
-        rep = r;
+  // Flattened bins: each an instance of a shape (Shape), shared by bins that are rigid copies of one
+  // another. A bin's representative is the first bin of this view, in frame order, with its make-up and
+  // its arrangement (same_arrangement); so the shapes, and the picture, depend on the frame and the view,
+  // not on the views before. A shape is kept while its representative and that one's content stay.
+  struct Representative {
+    const Members* m;
+    int bin;
+  };
+  std::unordered_map<std::uint64_t, std::vector<Representative>> representatives;  // by make-up and level
+  // Shapes new in this view, and the bin and level each is made from.
+  struct ShapeSource {
+    const Members* m;
+    int bin;
+    Lod lod;
+  };
+  std::vector<std::pair<Shape*, ShapeSource>> build;
+  for (const FlatBin& fb : flat) {
+    Members* m = fb.m;
+    const auto b = static_cast<std::size_t>(fb.bin);
+    const auto lod = static_cast<std::uint64_t>(fb.lod);
+    stats.by_lod[static_cast<int>(fb.lod)] += m->bin_members[b].size();
+    std::vector<Representative>& reps = representatives[mix_hash(m->makeup[b], lod)];
+    const Representative* rep = nullptr;
+    for (const Representative& r : reps)
+      if ((r.m == m && r.bin == fb.bin) || m->same_as[b] == rep_key(*r.m, r.bin) ||
+          same_arrangement(*m, fb.bin, *r.m, r.bin)) {
+        rep = &r;
         break;
       }
+    Representative self{m, fb.bin};
     if (!rep) {
-      rep = m;
-      if (reps.size() < 4) reps.push_back(m);  // groups with lattice noise match none: compare with few
+      rep = &self;
+      if (reps.size() < 4) reps.push_back(self);  // bins with lattice noise match none: compare with few
     }
-    m->same_as = rep_key(*rep);
-    Shape& sh = shapes[mix_hash(m->same_as, static_cast<std::uint64_t>(lod))];
-    if (sh.used != generation && !sh.scene) build.push_back({&sh, {rep, lod}});
+    m->same_as[b] = rep_key(*rep->m, rep->bin);
+    Shape& sh = shapes[mix_hash(m->same_as[b], lod)];
+    if (sh.used != generation && !sh.scene) build.push_back({&sh, {rep->m, rep->bin, fb.lod}});
     sh.used = generation;
-    const Run& first = m->runs.front();
-    groups.push_back({&sh, m, Quat(f.qw[first.begin], f.qx[first.begin], f.qy[first.begin], f.qz[first.begin])});
+    const std::uint32_t first = instance_of(*m, m->bin_members[b].front());
+    groups.push_back({&sh, m, fb.bin, Quat(f.qw[first], f.qx[first], f.qy[first], f.qz[first])});
   }
   parallel_for(build.size(), 1, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       Shape& sh = *build[i].first;
-      const auto [rep, lod] = build[i].second;
+      const ShapeSource& from = build[i].second;
       std::vector<float> xyzr;
       sh.ordinal.clear();
-      std::uint32_t j = 0;
-      each(*rep, [&](std::uint32_t k) {
-        const Transform& x = rep->rel[j];
-        for (const Sphere& p : lib.templates[f.template_id[k]].at(lod)) {
+      const std::vector<std::uint32_t>& in = from.m->bin_members[static_cast<std::size_t>(from.bin)];
+      for (std::uint32_t o = 0; o < in.size(); ++o) {
+        const std::uint32_t k = instance_of(*from.m, in[o]);
+        const Transform& x = from.m->rel[in[o]];
+        for (const Sphere& p : lib.templates[f.template_id[k]].at(from.lod)) {
           Vec3 c = x.apply(p.center_nm);
           xyzr.insert(xyzr.end(), {c.x, c.y, c.z, p.radius_nm});
-          sh.ordinal.push_back(j);
+          sh.ordinal.push_back(o);
         }
-        ++j;
-      });
+      }
       sh.scene = sphere_scene(xyzr, nullptr, RTC_BUILD_QUALITY_MEDIUM);
     }
   });
   stats.groups = groups.size();
   stats.group_scenes_built = build.size();
   for (std::size_t i = 0; i < groups.size(); ++i) {
-    const Run& first = groups[i].members->runs.front();
+    const Group& g = groups[i];
     float m0[12];
-    transform_matrix(f, first.begin, Vec3(0.0f), m0);
+    transform_matrix(f, g.instance(0), Vec3(0.0f), m0);
     attach_instance(groups[i].shape->scene, m0, nullptr, {EntryKind::Group, static_cast<std::uint32_t>(i)});
     stats.group_spheres += groups[i].shape->ordinal.size();
   }

@@ -64,8 +64,9 @@ struct RenderStats {
   std::size_t instances = 0;           // in the frame
   std::size_t instanced = 0;           // drawn as Embree instances of a template (close up)
   std::size_t flattened_spheres = 0;   // spheres of molecules rebuilt this frame
-  // Flattened groups drawn, the sphere scenes built for them in this view (groups that are rigid copies
-  // of one another share one; a kept one is not rebuilt), and the spheres drawn through them.
+  // Flattened groups drawn (each 8 rows of a microtubule's assembled lattice at one level of detail), the
+  // sphere scenes built for them in this view (groups that are rigid copies of one another share one; a
+  // kept one is not rebuilt), and the spheres drawn through them.
   std::size_t groups = 0, group_scenes_built = 0, group_spheres = 0;
   std::size_t tube_segments = 0;
   bool tubes_rebuilt = false;          // the tube scene was built for this view (not reused)
