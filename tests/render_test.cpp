@@ -771,6 +771,31 @@ TEST(Render, AGroupSeenAlongItsLengthIsCoarserAtItsFarEnd) {
   EXPECT_EQ(r.stats().by_lod[static_cast<int>(Lod::Beads)] + r.stats().by_lod[static_cast<int>(Lod::Blob)], f.size());
 }
 
+TEST(Render, ResidueLevelGroupsAreFlattenedOnlyWhereTheyShareAScene) {
+  // A straight microtubule seen from the side at the residues level: its 8-row groups are rigid copies,
+  // flattened into one shared scene. Jittered beyond the sharing tolerance, each would need a scene of
+  // its own, so its molecules are drawn one by one instead, as close molecules are.
+  Frame f = synthetic_microtubule(64, 0, 0);
+  Frame noisy = f;
+  RandomStream jitter(5);
+  for (std::size_t k = 0; k < f.size(); ++k) noisy.px[k] += 0.05f * static_cast<float>(2.0 * jitter.uniform() - 1.0);
+  Camera cam = look_at({90.0f, 0.0f, 256.0f}, {0.0f, 0.0f, 256.0f}, {0, 0, 1}, 1.0f, 0.0f, 0.0f);
+  RenderSettings s = small_settings(320, 180, 1);
+  Renderer shared(tubulin_library()), own(tubulin_library());
+  RgbImage a = shared.render(f, cam, s), b = own.render(noisy, cam, s);
+  EXPECT_EQ(shared.stats().groups, 8u);
+  EXPECT_EQ(shared.stats().group_scenes_built, 1u);
+  EXPECT_EQ(shared.stats().by_lod[static_cast<int>(Lod::Residues)], f.size());
+  EXPECT_EQ(shared.stats().instanced, 0u);
+  // Unshared, its molecules choose their own levels (beads, each from its own depth) and are culled one
+  // by one.
+  EXPECT_EQ(own.stats().groups, 0u);
+  EXPECT_EQ(own.stats().group_scenes_built, 0u);
+  EXPECT_GT(own.stats().flattened_spheres + own.stats().instanced, 0u);
+  EXPECT_GT(coverage(a, {}), 0.1);
+  EXPECT_NEAR(coverage(a, {}), coverage(b, {}), 0.01);
+}
+
 TEST(Render, GroupsThatAreRigidCopiesShareOneSceneAndKeepTheirOwnColours) {
   // A straight microtubule turned away from the axes, its GTP rows (160-199) in view beside GDP ones,
   // seen at the beads level. Its groups of 8 rows are rigid copies and share a scene; jittered by

@@ -986,7 +986,7 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
       const Vec3 lo = m->bin_lo[static_cast<std::size_t>(b)], hi = m->bin_hi[static_cast<std::size_t>(b)];
       const float near = depth(0.5f * (lo + hi)) - 0.5f * glm::length(hi - lo) - max_radius;
       Lod lod = choose_lod(projected_px(std::max(near, 1e-3f), max_radius), s.lod);
-      if (lod == Lod::Blob || lod == Lod::Beads) {
+      if (lod == Lod::Blob || lod == Lod::Beads || lod == Lod::Residues) {  // residues: if shared, below
         flat.push_back({m, b, lod});
       } else {
         for (std::uint32_t j : in) close.push_back(instance_of(*m, j));
@@ -1011,12 +1011,13 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
     Lod lod;
   };
   std::vector<std::pair<Shape*, ShapeSource>> build;
-  for (const FlatBin& fb : flat) {
+  std::vector<Representative> rep_of(flat.size());
+  std::unordered_map<std::uint64_t, int> users;  // by shape key
+  for (std::size_t i = 0; i < flat.size(); ++i) {
+    const FlatBin& fb = flat[i];
     Members* m = fb.m;
     const auto b = static_cast<std::size_t>(fb.bin);
-    const auto lod = static_cast<std::uint64_t>(fb.lod);
-    stats.by_lod[static_cast<int>(fb.lod)] += m->bin_members[b].size();
-    std::vector<Representative>& reps = representatives[mix_hash(m->makeup[b], lod)];
+    std::vector<Representative>& reps = representatives[mix_hash(m->makeup[b], static_cast<std::uint64_t>(fb.lod))];
     const Representative* rep = nullptr;
     for (const Representative& r : reps)
       if ((r.m == m && r.bin == fb.bin) || m->same_as[b] == rep_key(*r.m, r.bin) ||
@@ -1024,16 +1025,31 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
         rep = &r;
         break;
       }
-    Representative self{m, fb.bin};
-    if (!rep) {
-      rep = &self;
-      if (reps.size() < 4) reps.push_back(self);  // bins with lattice noise match none: compare with few
+    rep_of[i] = rep ? *rep : Representative{m, fb.bin};
+    if (!rep && reps.size() < 4) reps.push_back(rep_of[i]);  // bins with lattice noise match none: compare with few
+    m->same_as[b] = rep_key(*rep_of[i].m, rep_of[i].bin);
+    ++users[mix_hash(m->same_as[b], static_cast<std::uint64_t>(fb.lod))];
+  }
+  for (std::size_t i = 0; i < flat.size(); ++i) {
+    const FlatBin& fb = flat[i];
+    const Members* m = fb.m;
+    const std::vector<std::uint32_t>& in = m->bin_members[static_cast<std::size_t>(fb.bin)];
+    const std::uint64_t key =
+        mix_hash(m->same_as[static_cast<std::size_t>(fb.bin)], static_cast<std::uint64_t>(fb.lod));
+    // A bin at the residues level is flattened only where others share its scene: a scene of its own
+    // (lattice noise) would cost a build of some 90 k spheres per view, where its molecules drawn one by
+    // one (each at the level of its own depth) cost none. Shared, it traces faster than they do (inside
+    // cell-300 at 1080p, 9.3-10.1 s against 10.1-10.4 s in alternating runs, 2026-12-16), though all its
+    // molecules keep its nearest one's level.
+    if (fb.lod == Lod::Residues && users[key] < 2) {
+      for (std::uint32_t j : in) close.push_back(instance_of(*m, j));
+      continue;
     }
-    m->same_as[b] = rep_key(*rep->m, rep->bin);
-    Shape& sh = shapes[mix_hash(m->same_as[b], lod)];
-    if (sh.used != generation && !sh.scene) build.push_back({&sh, {rep->m, rep->bin, fb.lod}});
+    stats.by_lod[static_cast<int>(fb.lod)] += in.size();
+    Shape& sh = shapes[key];
+    if (sh.used != generation && !sh.scene) build.push_back({&sh, {rep_of[i].m, rep_of[i].bin, fb.lod}});
     sh.used = generation;
-    const std::uint32_t first = instance_of(*m, m->bin_members[b].front());
+    const std::uint32_t first = instance_of(*m, in.front());
     groups.push_back({&sh, m, fb.bin, Quat(f.qw[first], f.qx[first], f.qy[first], f.qz[first])});
   }
   parallel_for(build.size(), 1, [&](std::size_t b, std::size_t e) {
