@@ -150,12 +150,15 @@ int main(int argc, char** argv) {
       fmt::print("{:<10} {:<9} {:>9} {:>8.2f} {:>9.0f} | {:>8.3f} {:>8.3f} {:>10.1f} {:>9} | {:>9}\n", name, v.name,
                  frame.size() / 2, build, peak_rss_mib(), set / reps, trace / reps, reps / (set + trace),
                  st.tube_segments, final_s);
-      fmt::print("           ({} instanced, {} groups with {} spheres, {} flattened, {} culled; build_model {:.2f} s, "
-                 "evaluate {:.2f} s, new frame {:.3f} s; {:.1f} % of the frame written; viewer's first step (half size) "
-                 "{:.3f} s{})\n",
-                 st.instanced, st.groups, st.group_spheres, st.flattened_spheres, st.culled, build - evaluate_s,
-                 evaluate_s, new_frame, 100.0 * static_cast<double>(frame.size() - unwritten) / static_cast<double>(frame.size()),
-                 first_step / reps, final_build);
+      fmt::print(
+          "           ({} instanced, {} groups with {} spheres, {} flattened, {} culled; molecules by level "
+          "(atoms/residues/beads/blob, tubes aside) {}/{}/{}/{}; build_model {:.2f} s, "
+          "evaluate {:.2f} s, new frame {:.3f} s; {:.1f} % of the frame written; viewer's first step (half size) "
+          "{:.3f} s{})\n",
+          st.instanced, st.groups, st.group_spheres, st.flattened_spheres, st.culled, st.by_lod[0], st.by_lod[1],
+          st.by_lod[2], st.by_lod[3], build - evaluate_s, evaluate_s, new_frame,
+          100.0 * static_cast<double>(frame.size() - unwritten) / static_cast<double>(frame.size()), first_step / reps,
+          final_build);
     }
   }
   return 0;
