@@ -264,11 +264,11 @@ struct Renderer::Impl {
   std::vector<std::array<RTCScene, kLodCount>> templates;  // lazily built
   float max_radius = 1.0f;
 
-  // The spheres of a flattened bin of a group (beads or blobs of its monomers) in the frame of its first
-  // monomer. Bins that hold the same molecules in the same arrangement up to a rigid motion, as the
-  // rows of a straight microtubule without lattice noise do, share one: each is an Embree instance of it
-  // placed by its first monomer's transform (bottom-level scenes in the lattice's own frame are also
-  // tighter than in the world's, where the microtubules run at all angles).
+  // The spheres of a flattened bin of a group (its monomers' beads, blobs or, where shared, residues) in
+  // the frame of its first monomer. Bins that hold the same molecules in the same arrangement up to a rigid motion, as
+  // the rows of a straight microtubule without lattice noise do, share one: each is an Embree instance of it placed by
+  // its first monomer's transform (bottom-level scenes in the lattice's own frame are also tighter than in the world's,
+  // where the microtubules run at all angles).
   struct Shape {
     RTCScene scene = nullptr;
     std::vector<std::uint32_t> ordinal;  // per sphere: its monomer, as an ordinal in the bin
@@ -1020,8 +1020,7 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
     std::vector<Representative>& reps = representatives[mix_hash(m->makeup[b], static_cast<std::uint64_t>(fb.lod))];
     const Representative* rep = nullptr;
     for (const Representative& r : reps)
-      if ((r.m == m && r.bin == fb.bin) || m->same_as[b] == rep_key(*r.m, r.bin) ||
-          same_arrangement(*m, fb.bin, *r.m, r.bin)) {
+      if (m->same_as[b] == rep_key(*r.m, r.bin) || same_arrangement(*m, fb.bin, *r.m, r.bin)) {
         rep = &r;
         break;
       }
