@@ -265,10 +265,10 @@ struct Renderer::Impl {
   float max_radius = 1.0f;
 
   // The spheres of a flattened bin of a group (its monomers' beads, blobs or, where shared, residues) in
-  // the frame of its first monomer. Bins that hold the same molecules in the same arrangement up to a rigid motion, as
-  // the rows of a straight microtubule without lattice noise do, share one: each is an Embree instance of it placed by
-  // its first monomer's transform (bottom-level scenes in the lattice's own frame are also tighter than in the world's,
-  // where the microtubules run at all angles).
+  // the frame of its first monomer. Bins that hold the same molecules in the same arrangement up to a
+  // rigid motion, as the rows of a straight microtubule without lattice noise do, share one: each is an
+  // Embree instance of it placed by its first monomer's transform (bottom-level scenes in the lattice's
+  // own frame are also tighter than in the world's, where the microtubules run at all angles).
   struct Shape {
     RTCScene scene = nullptr;
     std::vector<std::uint32_t> ordinal;  // per sphere: its monomer, as an ordinal in the bin
