@@ -465,12 +465,12 @@ void draw_overlay(App& app) {
   if (!app.edit_error.empty()) error_box("this edit is not valid (not shown, not saved):", app.edit_error);
   if (!app.status.error.empty()) error_box("cannot render:", app.status.error);
   const WorkerStatus& w = app.status;
-  // The size and samples of the image on screen (the worker may have finished a newer one this frame);
-  // the UI's rate once its first second is measured (before, it read "UI 0 fps").
-  std::string info = fmt::format("{}x{}  {}  {} instances{}", app.tex_w, app.tex_h,
-                                 app.shown_samples == 0 ? std::string("preview")
-                                                        : fmt::format("{}/{} spp", app.shown_samples, w.max_samples),
-                                 w.instances, app.ui_fps > 0.0 ? fmt::format("  UI {:.0f} fps", app.ui_fps) : "");
+  // The size and samples of the image on screen (the worker may have finished a newer one this frame),
+  // and the UI's rate once its first second has been measured.
+  const std::string samples =
+      app.shown_samples == 0 ? std::string("preview") : fmt::format("{}/{} spp", app.shown_samples, w.max_samples);
+  const std::string rate = app.ui_fps > 0.0 ? fmt::format("  UI {:.0f} fps", app.ui_fps) : std::string();
+  std::string info = fmt::format("{}x{}  {}  {} instances{}", app.tex_w, app.tex_h, samples, w.instances, rate);
   ImVec2 size = ImGui::CalcTextSize(info.c_str());
   ImVec2 q(app.image_max.x - size.x - 8, app.image_max.y - size.y - 6);
   dl->AddRectFilled(ImVec2(q.x - 4, q.y - 2), ImVec2(q.x + size.x + 4, q.y + size.y + 2), IM_COL32(0, 0, 0, 140));
