@@ -153,12 +153,14 @@ int main(int argc, char** argv) {
       fmt::print(
           "           ({} instanced, {} groups with {} spheres, {} flattened, {} culled; molecules by level "
           "(atoms/residues/beads/blob, tubes aside) {}/{}/{}/{}; build_model {:.2f} s, "
-          "evaluate {:.2f} s, new frame {:.3f} s; {:.1f} % of the frame written; viewer's first step (half size) "
+          "evaluate {:.2f} s, new frame {:.3f} s; {:.1f} % of the frame written; {:.0f} % of the screen covered; "
+          "viewer's first "
+          "step (half size) "
           "{:.3f} s{})\n",
           st.instanced, st.groups, st.group_spheres, st.flattened_spheres, st.culled, st.by_lod[0], st.by_lod[1],
           st.by_lod[2], st.by_lod[3], build - evaluate_s, evaluate_s, new_frame,
-          100.0 * static_cast<double>(frame.size() - unwritten) / static_cast<double>(frame.size()), first_step / reps,
-          final_build);
+          100.0 * static_cast<double>(frame.size() - unwritten) / static_cast<double>(frame.size()),
+          100.0 * st.screen_covered, first_step / reps, final_build);
     }
   }
   return 0;

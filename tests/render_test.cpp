@@ -370,6 +370,68 @@ TEST(Render, ACameraMoveGivesTheSameImageAsANewFrame) {
   }
 }
 
+TEST(Render, CameraRaysAreSkippedOnlyWhereNothingCanBeMet) {
+  // Packets of camera rays over screen cells that no instance's projected bounds touch are the
+  // background without tracing (RenderStats::screen_covered): the pixels must be those of every ray
+  // traced. Seen from the side; close up with motion blur (the bounds at both ends of the shutter);
+  // from among the molecules; and beside one molecule that reaches behind the camera, seen only at the
+  // edge of a wide view, where its near parts project (its far corners alone project well inside).
+  Frame f = synthetic_microtubule(30, 6);
+  Frame moving = f;
+  moving.vx.assign(f.size(), 0.0f);
+  moving.vy.assign(f.size(), 0.0f);
+  moving.vz.assign(f.size(), 16000.0f);  // 80 nm along the microtubule over the shutter
+  Frame one = synthetic_microtubule(1, 0);
+  one.resize(1);
+  const Vec3 c = one.position(0);
+  Renderer r(tubulin_library());
+  const Camera away = look_at({0.0f, -120.0f, 100.0f}, {0.0f, -400.0f, 100.0f}, {0, 0, 1}, 1.0f, 0.0f, 0.0f);
+  const Camera among = look_at({14.0f, 3.0f, 60.0f}, {-20.0f, 10.0f, 150.0f}, {0, 0, 1}, 1.4f, 0.0f, 0.0f);
+  const Camera beside = look_at(c + Vec3(-1.25f, 4.0f, 0.0f), c + Vec3(10.0f, 4.0f, 0.0f), {0, 0, 1}, 1.6f, 0.0f, 0.0f);
+  RenderSettings s = small_settings(160, 90, 2);
+  r.set_frame(f, away, s);
+  EXPECT_EQ(r.stats().screen_covered, 0.0);
+  struct View {
+    const Frame* frame;
+    Camera camera;
+    bool fills;  // the molecules fill the view
+  };
+  int index = 0;
+  for (const View& v : {View{&f, side_view(), false}, View{&moving, side_view(25.0f, 250.0f), false},
+                        View{&f, among, true}, View{&one, beside, false}}) {
+    SCOPED_TRACE(index++);
+    s.motion_blur = v.frame == &moving;
+    s.shutter_s = s.motion_blur ? 0.005f : 0.0f;
+    // Blurred molecules flattened into one scene are bounded by it; instanced, each by its own motion.
+    s.lod = s.motion_blur ? LodThresholds{0.0f, 0.0f, 0.0f} : LodThresholds{};
+    s.skip_empty_screen = true;
+    r.set_frame(*v.frame, v.camera, s);
+    const double covered = r.stats().screen_covered;
+    const std::vector<std::uint8_t> skipped = traced(r, s);
+    s.skip_empty_screen = false;
+    r.set_frame(*v.frame, v.camera, s);
+    EXPECT_EQ(r.stats().screen_covered, 1.0);
+    EXPECT_EQ(skipped, traced(r, s));
+    EXPECT_GT(covered, 0.0);
+    if (!v.fills) EXPECT_LT(covered, 0.8);  // the rest is skipped
+  }
+  // The viewer's half-size first step asks by screen fractions too.
+  s = small_settings(160, 90, 1);
+  s.reduced_pass = 2;
+  std::array<std::vector<std::uint8_t>, 2> first;
+  for (int skip = 0; skip < 2; ++skip) {
+    s.skip_empty_screen = skip == 1;
+    r.set_frame(f, side_view(), s);
+    ProgressiveRender progressive(r, s.width, s.height, s.reduced_pass);
+    first[static_cast<std::size_t>(skip)] = progressive.step(s).rgb;
+  }
+  EXPECT_EQ(first[0], first[1]);
+  Camera lens = side_view();  // a lens's rays do not start at one point: all traced
+  lens.aperture_nm = 2.0f;
+  r.set_frame(f, lens, s);
+  EXPECT_EQ(r.stats().screen_covered, 1.0);
+}
+
 TEST(Render, AReusedAccumulatorGivesTheImageOfAFreshOne) {
   // reset() keeps a same-sized accumulator's sums and the first samples overwrite them (image.h): a
   // second view traced into it must not show the first, with one sample or several, and a finish

@@ -54,6 +54,9 @@ struct RenderSettings {
   // The view is also traced at 1/N of this size (ProgressiveRender's first step; the viewer sets 2):
   // its tubes are widened for that pass's pixels as well, so its lines are not broken. 1: full size only.
   int reduced_pass = 1;
+  // Camera rays through parts of the screen that no instance's projected bounds touch are not traced:
+  // they are the background (the pixels are the same either way; false traces every ray, for checking).
+  bool skip_empty_screen = true;
   FinishSettings finish() const;
 };
 
@@ -72,6 +75,10 @@ struct RenderStats {
   bool tubes_rebuilt = false;          // the tube scene was built for this view (not reused)
   std::size_t culled = 0;
   std::array<std::size_t, kLodCount> by_lod{};  // molecules drawn at each level (not those in tubes)
+  // The share of the screen, in cells of 8 x 8 pixels, that some instance's projected bounds touch:
+  // camera rays elsewhere meet nothing and are not traced (1 with a lens, whose rays do not start at
+  // one point).
+  double screen_covered = 1.0;
   double build_s = 0.0;
 };
 
