@@ -413,7 +413,9 @@ TEST(Render, CameraRaysAreSkippedOnlyWhereNothingCanBeMet) {
     EXPECT_EQ(r.stats().screen_covered, 1.0);
     EXPECT_EQ(skipped, traced(r, s));
     EXPECT_GT(covered, 0.0);
-    if (!v.fills) EXPECT_LT(covered, 0.8);  // the rest is skipped
+    if (!v.fills) {
+      EXPECT_LT(covered, 0.8);  // the rest is skipped
+    }
   }
   // The viewer's half-size first step asks by screen fractions too.
   s = small_settings(160, 90, 1);
