@@ -1,8 +1,8 @@
 // Renderer benchmarks (issue 6; figures in docs/performance.md, "Renderer"): for the scenes of
 // bench/ (single-mt: one 10 um microtubule close up; aster-100: 100 x 10 um, overview; cell-300:
 // 300 x 30 um, ~14.6 million dimers, overview and a view filled by a bundle) it reports the scene
-// build time and peak memory, the preview rate at 960x540 (1 spp, one AO ray) and the time of a final
-// 1920x1080 frame at 16 spp.
+// build time and peak memory, the preview rate at 960x540 (1 spp, one AO ray; 20 frames of a camera
+// orbit, and the median frame's rate beside) and the time of a final 1920x1080 frame at 16 spp.
 //
 // Each scene is read from bench/SCENE.toml and built by the model (build_model + evaluate at t = 0 with
 // the assembled rows deferred, the path `tubule render` takes; --complete writes the whole frame), so
@@ -21,6 +21,7 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -92,15 +93,18 @@ int main(int argc, char** argv) {
       double f0 = now_s();
       renderer.set_frame(frame, v.camera, s);  // a new frame: the pass over every instance, and the view
       double new_frame = now_s() - f0;
-      const int reps = 5;
+      // Five views, each traced four times: the rate of all 20 frames, and of the median frame, which a
+      // busy moment of the (shared, virtual) machine does not move.
+      const int views = 5, reps = 4 * views;
       double set = 0.0, trace = 0.0;
+      std::vector<double> frame_s;
       Accumulator acc;
       for (int i = 0; i < reps; ++i) {
         // The camera orbits its target (at the focus distance) by 2 degrees per frame, as a drag in the
         // viewer does: level of detail, culling and the groups drawn as tubes are decided anew each time.
         Camera cam = v.camera;
         Vec3 pivot = cam.position + cam.forward * cam.focus_nm;
-        Quat turn = axis_angle(cam.up, static_cast<float>(deg_to_rad(2.0 * i)));
+        Quat turn = axis_angle(cam.up, static_cast<float>(deg_to_rad(2.0 * (i % views))));
         cam.position = pivot + turn * (cam.position - pivot);
         cam.forward = turn * cam.forward;
         cam.right = turn * cam.right;
@@ -113,7 +117,10 @@ int main(int argc, char** argv) {
         double e = now_s();
         set += m - a;
         trace += e - m;
+        frame_s.push_back(e - a);
       }
+      std::nth_element(frame_s.begin(), frame_s.begin() + reps / 2, frame_s.end());
+      const double median_rate = 1.0 / frame_s[reps / 2];
       // The viewer's first progressive step after a camera move: 1 spp at half the resolution, enlarged.
       double first_step = 0.0;
       {
@@ -151,14 +158,13 @@ int main(int argc, char** argv) {
                  frame.size() / 2, build, peak_rss_mib(), set / reps, trace / reps, reps / (set + trace),
                  st.tube_segments, final_s);
       fmt::print(
-          "           ({} instanced, {} groups with {} spheres, {} flattened, {} culled; molecules by level "
+          "           ({:.1f} preview/s at the median frame; {} instanced, {} groups with {} spheres, {} flattened, "
+          "{} culled; molecules by level "
           "(atoms/residues/beads/blob, tubes aside) {}/{}/{}/{}; build_model {:.2f} s, "
           "evaluate {:.2f} s, new frame {:.3f} s; {:.1f} % of the frame written; {:.0f} % of the screen covered; "
-          "viewer's first "
-          "step (half size) "
-          "{:.3f} s{})\n",
-          st.instanced, st.groups, st.group_spheres, st.flattened_spheres, st.culled, st.by_lod[0], st.by_lod[1],
-          st.by_lod[2], st.by_lod[3], build - evaluate_s, evaluate_s, new_frame,
+          "viewer's first step (half size) {:.3f} s{})\n",
+          median_rate, st.instanced, st.groups, st.group_spheres, st.flattened_spheres, st.culled, st.by_lod[0],
+          st.by_lod[1], st.by_lod[2], st.by_lod[3], build - evaluate_s, evaluate_s, new_frame,
           100.0 * static_cast<double>(frame.size() - unwritten) / static_cast<double>(frame.size()),
           100.0 * st.screen_covered, first_step / reps, final_build);
     }
