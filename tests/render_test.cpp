@@ -381,6 +381,11 @@ TEST(Render, CameraRaysAreSkippedOnlyWhereNothingCanBeMet) {
   moving.vx.assign(f.size(), 0.0f);
   moving.vy.assign(f.size(), 0.0f);
   moving.vz.assign(f.size(), 16000.0f);  // 80 nm along the microtubule over the shutter
+  // All in the cap and far enough to be flattened into one scene of moving spheres.
+  Frame cap = synthetic_microtubule(30, 6, 30);
+  cap.vx.assign(cap.size(), 0.0f);
+  cap.vy.assign(cap.size(), 0.0f);
+  cap.vz.assign(cap.size(), 16000.0f);
   Frame one = synthetic_microtubule(1, 0);
   one.resize(1);
   const Vec3 c = one.position(0);
@@ -397,13 +402,14 @@ TEST(Render, CameraRaysAreSkippedOnlyWhereNothingCanBeMet) {
     bool fills;  // the molecules fill the view
   };
   int index = 0;
-  for (const View& v : {View{&f, side_view(), false}, View{&moving, side_view(25.0f, 250.0f), false},
-                        View{&f, among, true}, View{&one, beside, false}}) {
+  for (const View& v :
+       {View{&f, side_view(), false}, View{&moving, side_view(25.0f, 250.0f), false},
+        View{&cap, side_view(90.0f, 280.0f), false}, View{&f, among, true}, View{&one, beside, false}}) {
     SCOPED_TRACE(index++);
-    s.motion_blur = v.frame == &moving;
+    s.motion_blur = v.frame == &moving || v.frame == &cap;
     s.shutter_s = s.motion_blur ? 0.005f : 0.0f;
-    // Blurred molecules flattened into one scene are bounded by it; instanced, each by its own motion.
-    s.lod = s.motion_blur ? LodThresholds{0.0f, 0.0f, 0.0f} : LodThresholds{};
+    // Blurred molecules instanced are bounded by their own motion, flattened by their scene's.
+    s.lod = v.frame == &moving ? LodThresholds{0.0f, 0.0f, 0.0f} : LodThresholds{};
     s.skip_empty_screen = true;
     r.set_frame(*v.frame, v.camera, s);
     const double covered = r.stats().screen_covered;

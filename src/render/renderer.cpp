@@ -477,10 +477,15 @@ struct Renderer::Impl {
 
   ScreenCover cover;  // of this view's instances
   // Marks the screen cells that an instance of `blas` placed by m0 (and m1, with motion) can cover: the
-  // projection of its bounds' corners, clipped to just in front of the camera.
+  // projection of its bounds' corners, clipped to just in front of the camera. The bounds are those at
+  // both ends of the shutter (a scene of moving spheres: the flattened molecules with motion blur).
   void cover_instance(RTCScene blas, const float* m0, const float* m1) {
-    RTCBounds b;
-    rtcGetSceneBounds(blas, &b);
+    alignas(16) RTCLinearBounds lb;
+    rtcGetSceneLinearBounds(blas, &lb);
+    RTCBounds b = lb.bounds0;
+    b.lower_x = std::min(b.lower_x, lb.bounds1.lower_x), b.upper_x = std::max(b.upper_x, lb.bounds1.upper_x);
+    b.lower_y = std::min(b.lower_y, lb.bounds1.lower_y), b.upper_y = std::max(b.upper_y, lb.bounds1.upper_y);
+    b.lower_z = std::min(b.lower_z, lb.bounds1.lower_z), b.upper_z = std::max(b.upper_z, lb.bounds1.upper_z);
     if (!(b.lower_x <= b.upper_x)) return;  // an empty scene
     const float ty = half_tan, tx = ty * static_cast<float>(s.width) / static_cast<float>(s.height);
     constexpr float kNear = 1e-5f;  // nm: rays start at the camera, so nothing nearer can be met
