@@ -373,8 +373,8 @@ TEST(Render, ACameraMoveGivesTheSameImageAsANewFrame) {
 TEST(Render, CameraRaysAreSkippedOnlyWhereNothingCanBeMet) {
   // Packets of camera rays over screen cells that no instance's projected bounds touch are the
   // background without tracing (RenderStats::screen_covered): the pixels must be those of every ray
-  // traced. Seen from the side; close up with motion blur (the bounds at both ends of the shutter);
-  // from among the molecules; and beside one molecule that reaches behind the camera, seen only at the
+  // traced. Seen from the side; with motion blur, close up (instances bounded at both ends of the
+  // shutter) and from afar (moving spheres flattened into one scene); from among the molecules; and beside one molecule that reaches behind the camera, seen only at the
   // edge of a wide view, where its near parts project (its far corners alone project well inside).
   Frame f = synthetic_microtubule(30, 6);
   Frame moving = f;
