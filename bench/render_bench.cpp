@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
       // The viewer's first progressive step after a camera move: 1 spp at half the resolution, enlarged.
       double first_step = 0.0;
       {
-        ProgressiveRender progressive(renderer, s.width, s.height, s.reduced_pass);
+        ProgressiveRender progressive(renderer, s.width, s.height);
         for (int i = 0; i < reps; ++i) {
           double a = now_s();
           progressive.restart();

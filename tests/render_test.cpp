@@ -241,9 +241,10 @@ TEST(Render, ProgressiveAccumulationEqualsOneRender) {
   Frame f = synthetic_microtubule(12, 4);
   Camera cam = side_view(70.0f, 50.0f);
   RenderSettings s = small_settings(96, 54, 3);
+  s.reduced_pass = 2;
   Renderer r(tubulin_library());
   RgbImage full = r.render(f, cam, s);
-  ProgressiveRender prog(r, s.width, s.height, 2);
+  ProgressiveRender prog(r, s.width, s.height);
   RgbImage first = prog.step(s);  // 1 sample at half resolution, enlarged
   EXPECT_EQ(first.width, s.width);
   RgbImage img;
@@ -430,7 +431,7 @@ TEST(Render, CameraRaysAreSkippedOnlyWhereNothingCanBeMet) {
   for (int skip = 0; skip < 2; ++skip) {
     s.skip_empty_screen = skip == 1;
     r.set_frame(f, side_view(), s);
-    ProgressiveRender progressive(r, s.width, s.height, s.reduced_pass);
+    ProgressiveRender progressive(r, s.width, s.height);
     first[static_cast<std::size_t>(skip)] = progressive.step(s).rgb;
   }
   EXPECT_EQ(first[0], first[1]);
@@ -675,7 +676,7 @@ TEST(Render, TheViewersHalfSizeFirstStepHasLinesWidenedForItsPixels) {
   r.set_camera(far, s);
   EXPECT_EQ(traced(r, s), full_only);
   // What ProgressiveRender's first step traces is that pass.
-  ProgressiveRender progressive(r, s.width, s.height, s.reduced_pass);
+  ProgressiveRender progressive(r, s.width, s.height);
   progressive.restart();
   RgbImage first = progressive.step(s);
   Accumulator a;

@@ -261,7 +261,7 @@ void RenderWorker::run() {
           st.renderer_has_frame = true;
         }
         if (!st.progressive || !st.applied || st.applied->width != req->width || st.applied->height != req->height)
-          st.progressive = std::make_unique<ProgressiveRender>(*st.renderer, req->width, req->height, kFirstStepReduce);
+          st.progressive = std::make_unique<ProgressiveRender>(*st.renderer, req->width, req->height);
         st.progressive->restart();
         st.settings = rs;
         st.max_samples = std::max(1, static_cast<int>(scene.render.spp));

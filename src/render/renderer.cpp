@@ -218,7 +218,7 @@ float pixel_angle(const Camera& cam, const RenderSettings& s) {
   return 2.0f * std::tan(0.5f * cam.fov_y_rad) / static_cast<float>(s.height);
 }
 
-// The same for the reduced pass (RenderSettings::reduced_pass), height / N rows as ProgressiveRender makes it.
+// The same for the reduced pass (RenderSettings::reduced_pass): height / N rows, as ProgressiveRender traces it.
 float reduced_pixel_angle(const Camera& cam, const RenderSettings& s) {
   return 2.0f * std::tan(0.5f * cam.fov_y_rad) / static_cast<float>(std::max(1, s.height / std::max(1, s.reduced_pass)));
 }
@@ -447,18 +447,25 @@ struct Renderer::Impl {
     return r / (d * std::tan(0.5f * cam.fov_y_rad)) * static_cast<float>(s.height);
   }
 
-  void append_spheres(const Frame& f, std::size_t k, Lod lod, std::vector<float>& out0, std::vector<float>* out1,
-                      std::vector<std::uint32_t>& owner) {
-    const auto& spheres = lib.templates[f.template_id[k]].at(lod);
-    Transform x = f.transform(k);
-    Vec3 half(0.0f);
-    if (out1 && !f.vx.empty()) half = 0.5f * s.shutter_s * Vec3(f.vx[k], f.vy[k], f.vz[k]);
+  // Appends a template's spheres placed by x (x, y, z, r each) to out0 moved by -half and, when given, to
+  // out1 moved by +half (the shutter's two ends), and `tag` once per sphere to tags.
+  static void place_spheres(const std::vector<Sphere>& spheres, const Transform& x, Vec3 half, std::vector<float>& out0,
+                            std::vector<float>* out1, std::vector<std::uint32_t>& tags, std::uint32_t tag) {
     for (const Sphere& p : spheres) {
       Vec3 c = x.apply(p.center_nm);
       out0.insert(out0.end(), {c.x - half.x, c.y - half.y, c.z - half.z, p.radius_nm});
       if (out1) out1->insert(out1->end(), {c.x + half.x, c.y + half.y, c.z + half.z, p.radius_nm});
-      owner.push_back(static_cast<std::uint32_t>(k));
+      tags.push_back(tag);
     }
+  }
+
+  // Frame instance k's spheres at `lod`, flattened into one scene's buffers, with k as their owner.
+  void append_spheres(const Frame& f, std::size_t k, Lod lod, std::vector<float>& out0, std::vector<float>* out1,
+                      std::vector<std::uint32_t>& owner) {
+    Vec3 half(0.0f);
+    if (out1 && !f.vx.empty()) half = 0.5f * s.shutter_s * Vec3(f.vx[k], f.vy[k], f.vz[k]);
+    place_spheres(lib.templates[f.template_id[k]].at(lod), f.transform(k), half, out0, out1, owner,
+                  static_cast<std::uint32_t>(k));
   }
 
   void attach_instance(RTCScene blas, const float* m0, const float* m1, Entry e, unsigned mask = 0xffffffffu) {
@@ -1179,12 +1186,8 @@ void Renderer::Impl::build_view(const Camera& camera, const RenderSettings& sett
       const std::vector<std::uint32_t>& in = from.m->bin_members[static_cast<std::size_t>(from.bin)];
       for (std::uint32_t o = 0; o < in.size(); ++o) {
         const std::uint32_t k = instance_of(*from.m, in[o]);
-        const Transform& x = from.m->rel[in[o]];
-        for (const Sphere& p : lib.templates[f.template_id[k]].at(from.lod)) {
-          Vec3 c = x.apply(p.center_nm);
-          xyzr.insert(xyzr.end(), {c.x, c.y, c.z, p.radius_nm});
-          sh.ordinal.push_back(o);
-        }
+        place_spheres(lib.templates[f.template_id[k]].at(from.lod), from.m->rel[in[o]], Vec3(0.0f), xyzr, nullptr,
+                      sh.ordinal, o);
       }
       sh.scene = sphere_scene(xyzr, nullptr, RTC_BUILD_QUALITY_MEDIUM);
     }
@@ -1834,16 +1837,17 @@ std::int64_t Renderer::pick(int x, int y, int width, int height) const {
   return k;
 }
 
-ProgressiveRender::ProgressiveRender(Renderer& renderer, int width, int height, int reduce)
-    : renderer_(renderer), width_(width), height_(height), reduce_(std::max(1, reduce)) {}
+ProgressiveRender::ProgressiveRender(Renderer& renderer, int width, int height)
+    : renderer_(renderer), width_(width), height_(height) {}
 
 void ProgressiveRender::restart() { steps_ = 0; }
 
 RgbImage ProgressiveRender::step(const RenderSettings& settings) {
   RenderSettings s = settings;
-  if (steps_ == 0 && reduce_ > 1) {
+  const int reduce = std::max(1, settings.reduced_pass);
+  if (steps_ == 0 && reduce > 1) {
     Accumulator small;
-    small.reset(std::max(1, width_ / reduce_), std::max(1, height_ / reduce_));
+    small.reset(std::max(1, width_ / reduce), std::max(1, height_ / reduce));
     s.height = small.height;
     renderer_.add_samples(small, 1);
     ++steps_;

@@ -51,8 +51,8 @@ struct RenderSettings {
   // 1.5 px: a line at least this wide leaves a row of jittered 1-sample pixels unhit only rarely (at
   // 2 px never), where a 0.2 px tube is hit in one row of five.
   float tube_min_width_px = 1.5f;
-  // The view is also traced at 1/N of this size (ProgressiveRender's first step; the viewer sets 2):
-  // its tubes are widened for that pass's pixels as well, so its lines are not broken. 1: full size only.
+  // ProgressiveRender's first step traces the view at 1/N of this size (the viewer sets 2); its tubes are
+  // widened for that pass's pixels as well, so its lines are not broken. 1: full size only.
   int reduced_pass = 1;
   // Camera rays through parts of the screen that no instance's projected bounds touch are not traced:
   // they are the background (the pixels are the same either way; false traces every ray, for checking).
@@ -124,18 +124,20 @@ class Renderer {
 };
 
 // Progressive rendering for the interactive viewer: step 0 renders 1 sample per pixel at
-// 1/`reduce` of the resolution (enlarged); every later step adds 1 sample at full resolution.
+// 1/settings.reduced_pass of the resolution (enlarged), or at full size when that is 1; every later step
+// adds 1 sample at full resolution.
 class ProgressiveRender {
  public:
-  ProgressiveRender(Renderer& renderer, int width, int height, int reduce = 2);
+  ProgressiveRender(Renderer& renderer, int width, int height);
   // Call after Renderer::set_frame (starts again from step 0).
   void restart();
+  // `settings`: those the renderer's view was set with (set_frame or set_camera).
   RgbImage step(const RenderSettings& settings);
   int steps() const { return steps_; }
 
  private:
   Renderer& renderer_;
-  int width_, height_, reduce_;
+  int width_, height_;
   int steps_ = 0;
   Accumulator acc_;
 };
