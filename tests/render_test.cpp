@@ -939,6 +939,90 @@ TEST(Camera, DefaultFramesTheScene) {
   EXPECT_GT(glm::dot(c.forward, -glm::normalize(c.position)), 0.9999f);
 }
 
+// A microtubule growing along +z (7.2 um/min from 0.4 um, as scenes/fig09b-growing.toml), or turning at
+// t = 2 s to shrink at 17.3 um/min (a catastrophe, as fig11-transition.toml), seen by a camera that follows
+// its plus end from the view it has at t = 2 s.
+Scene followed_end_scene(const std::string& length_keys, double smoothing_s) {
+  return read_scene_string(fmt::format(R"([scene]
+fps = 30
+duration_s = 4.0
+[microtubules]
+layout = "line"
+fiber_length_um = 1.2
+[microtubules.dynamics]
+source = "keyframes"
+length_um = {{ keys = {}, interp = "linear" }}
+[camera]
+follow_microtubule = 0
+follow_from_s = 2.0
+follow_smoothing_s = {}
+[[camera.key]]
+position_x_nm = 160.0
+position_y_nm = -150.0
+position_z_nm = 680.0
+target_z_nm = 610.0
+)",
+                                       length_keys, smoothing_s),
+                           "follow.toml")
+      .scene;
+}
+
+// Where a world point falls in a w x h image of camera c, in pixels.
+glm::vec2 pixel_of(const Camera& c, Vec3 p, int w, int h) {
+  Vec3 q = p - c.position;
+  float d = glm::dot(q, c.forward), ty = std::tan(0.5f * c.fov_y_rad), tx = ty * static_cast<float>(w) / h;
+  return {(glm::dot(q, c.right) / (d * tx) + 1.0f) * 0.5f * w, (1.0f - glm::dot(q, c.up) / (d * ty)) * 0.5f * h};
+}
+
+TEST(Camera, FollowsAMicrotubuleEndFromTheViewOfItsReferenceTime) {
+  Scene scene = followed_end_scene("[[0.0, 0.4], [4.0, 0.88]]", 1.0);
+  Model model = build_model(scene);
+  const Bounds none;
+  // At follow_from_s the camera is exactly where its keys put it.
+  Camera keyed = camera_at(scene.camera, 2.0, none, false);
+  Camera at_ref = scene_camera_at(model, scene, 2.0, none);
+  EXPECT_EQ(at_ref.position, keyed.position);
+  EXPECT_EQ(camera_follow_offset(model, scene.camera, 2.0), Vec3(0.0f));
+  // Elsewhere it has moved as far as the end (0.12 um/s along +z; the window's mean of a steady motion is
+  // the motion itself), so the end stays on the same pixel, and the camera keeps its direction.
+  for (double t : {0.5, 1.0, 3.0, 3.5}) {
+    Vec3 offset = camera_follow_offset(model, scene.camera, t);
+    EXPECT_NEAR(offset.z, 120.0 * (t - 2.0), 1e-3) << t;
+    EXPECT_NEAR(glm::length(Vec3(offset.x, offset.y, 0.0f)), 0.0f, 1e-4f) << t;
+    Camera c = scene_camera_at(model, scene, t, none);
+    EXPECT_EQ(c.forward, keyed.forward);
+    glm::vec2 end = pixel_of(c, Vec3(microtubule_end_nm(model, 0, t)), 960, 540);
+    glm::vec2 ref = pixel_of(at_ref, Vec3(microtubule_end_nm(model, 0, 2.0)), 960, 540);
+    EXPECT_NEAR(end.x, ref.x, 0.01f) << t;
+    EXPECT_NEAR(end.y, ref.y, 0.01f) << t;
+  }
+  // Not following: the keys alone.
+  scene.camera.follow_microtubule = -1;
+  EXPECT_EQ(scene_camera_at(model, scene, 3.0, none).position, camera_at(scene.camera, 3.0, none, false).position);
+}
+
+TEST(Camera, FollowingEasesThroughACatastrophe) {
+  // Growth at +0.12 um/s turns to shrinkage at -0.2885 um/s at t = 2 s. Frame to frame (1/30 s), the
+  // followed camera's velocity changes by at most 1/16 of that jump (its smoothing window averages 16
+  // samples of the end, and one at a time crosses the turn); without smoothing, by all of it at once.
+  const double frame = 1.0 / 30.0, jump = (0.12 + 0.2885) * 1000.0;  // nm/s
+  auto largest_change = [&](double smoothing_s) {
+    Scene scene = followed_end_scene("[[0.0, 0.5], [2.0, 0.74], [4.0, 0.163]]", smoothing_s);
+    Model model = build_model(scene);
+    double largest = 0.0, before = 0.0;
+    for (int k = 30; k <= 90; ++k) {
+      double z0 = camera_follow_offset(model, scene.camera, (k - 1) * frame).z;
+      double z1 = camera_follow_offset(model, scene.camera, k * frame).z;
+      double v = (z1 - z0) / frame;
+      if (k > 30) largest = std::max(largest, std::abs(v - before));
+      before = v;
+    }
+    return largest;
+  };
+  EXPECT_LT(largest_change(1.0), jump / 16.0 * 1.05);
+  EXPECT_GT(largest_change(0.0), jump * 0.5);
+}
+
 TEST(Selection, ParsesWordsAndRejectsUnknownOnes) {
   Frame f = synthetic_microtubule(3, 1, 0);
   Selection gtp = parse_selection("GTP beta");

@@ -184,6 +184,17 @@ end_s = 1.0
   EXPECT_TRUE(contains(errors_of("[scene]\nfps = 30\n"), "nothing to animate"));
 }
 
+TEST(SceneErrors, TheFollowedMicrotubuleMustExist) {
+  auto errors = errors_of("[microtubules]\ncount = 3\n[camera]\nfollow_microtubule = 3\n");
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0], "test.toml:4:22: 'camera.follow_microtubule' = 3 names no microtubule: there are 3 (0 to 2)");
+  auto none = errors_of("[dna]\n[camera]\nfollow_microtubule = 0\n");
+  ASSERT_EQ(none.size(), 1u);
+  EXPECT_TRUE(contains(none, "the scene has no [microtubules] to follow"));
+  EXPECT_TRUE(errors_of("[microtubules]\ncount = 3\n[camera]\nfollow_microtubule = 2\n").empty());
+  EXPECT_TRUE(contains(errors_of("[microtubules]\n[camera]\nfollow_microtubule = -2\n"), "out of range"));
+}
+
 TEST(SceneErrors, SyntaxErrorsHaveAPosition) {
   auto errors = errors_of("[scene\nfps = 3\n");
   ASSERT_EQ(errors.size(), 1u);

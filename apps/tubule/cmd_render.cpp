@@ -174,7 +174,7 @@ void add_render_command(CLI::App& app, GlobalOptions& global) {
         eo.defer_assembled = true;  // the renderer writes only what it draws closely
         evaluate(model, t, frame, eo);
         Camera cam = view ? bookmark_camera(scene.camera, *view, t, scene.render.depth_of_field)
-                          : camera_at(scene.camera, t, bounds, scene.render.depth_of_field);
+                          : scene_camera_at(model, scene, t, bounds);
         img = renderer.render(frame, cam, s);
         write_png(path, img);
         ++done;

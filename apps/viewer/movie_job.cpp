@@ -70,7 +70,7 @@ void MovieJob::run(Scene scene, std::filesystem::path output) {
       eo.velocities = s.motion_blur;
       eo.defer_assembled = true;  // the renderer writes only what it draws closely
       evaluate(model, t, frame, eo);
-      RgbImage img = renderer.render(frame, camera_at(scene.camera, t, bounds, scene.render.depth_of_field), s);
+      RgbImage img = renderer.render(frame, scene_camera_at(model, scene, t, bounds), s);
       if (writer) writer->add(img);
       else write_png(output / fmt::format("frame_{:05}.png", k), img);
       std::lock_guard lk(mutex_);

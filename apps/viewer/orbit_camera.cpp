@@ -79,10 +79,12 @@ OrbitCamera orbit_from(const CameraParams& p, const CameraBookmark& b, double t,
   return orbit_from(bookmark_camera(p, b, t, depth_of_field));
 }
 
-CameraKey camera_key_of(const OrbitCamera& c, double t_s) {
+CameraKey camera_key_of(const OrbitCamera& c, double t_s, Vec3 follow_offset) {
   CameraKey k;
   k.t_s = t_s;
-  set_view(k, c);
+  OrbitCamera keyed = c;
+  keyed.target -= follow_offset;  // the orbit keeps its angles and distance, so the position moves with it
+  set_view(k, keyed);
   k.focus_nm = 0.0;  // the distance to the target
   k.aperture_nm = c.aperture_nm;
   return k;

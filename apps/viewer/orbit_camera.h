@@ -43,7 +43,8 @@ CameraBookmark bookmark_of(const OrbitCamera& c, std::string name);
 OrbitCamera orbit_from(const CameraParams& p, const CameraBookmark& b, double t, bool depth_of_field);
 
 // A camera-path key at time t_s reproducing the orbit camera's view.
-CameraKey camera_key_of(const OrbitCamera& c, double t_s);
+// follow_offset: how far camera.follow_microtubule moves the path at t_s (the key is the view less it).
+CameraKey camera_key_of(const OrbitCamera& c, double t_s, Vec3 follow_offset = Vec3(0.0f));
 // Inserts `key` into `keys` in time order, replacing a key at the same time (within 1e-6 s).
 void insert_camera_key(std::vector<CameraKey>& keys, const CameraKey& key);
 

@@ -76,7 +76,8 @@ struct WorkerStatus {
   std::size_t instances = 0;
   Bounds bounds;             // of the scene (frames at 0, middle, end), padded by a molecule radius
   bool has_bounds = false;
-  Camera scene_camera;       // camera_at(scene, t): what "follow the scene camera" shows
+  Camera scene_camera;       // scene_camera_at(scene, t): what "follow the scene camera" shows
+  Vec3 follow_offset{0.0f};  // how far camera.follow_microtubule moves the camera path at t
   Camera framing_camera;     // the scene framed without its camera path (for "reset")
   double model_build_s = 0.0, library_build_s = 0.0, frame_s = 0.0, step_s = 0.0;
   std::uint64_t model_builds = 0, library_builds = 0;

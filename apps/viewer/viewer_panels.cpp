@@ -252,7 +252,9 @@ void draw_view_panel(App& app) {
   ImGui::Text("%zu keys in [[camera.key]]", app.edited.camera.key.size());
   if (ImGui::Button("record this view as a key at t")) {
     begin_free_camera(app);
-    insert_camera_key(app.edited.camera.key, camera_key_of(app.orbit, app.t));
+    // Where the path must be for this view: a followed end (camera.follow_microtubule) moves it by the
+    // offset at the time shown.
+    insert_camera_key(app.edited.camera.key, camera_key_of(app.orbit, app.t, app.status.follow_offset));
   }
   record_item(&app.map, "view:record_key");
   ImGui::SameLine();

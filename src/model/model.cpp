@@ -2,6 +2,7 @@
 
 #include "cap/microtubules.h"
 
+#include <algorithm>
 #include <filesystem>
 
 namespace tubule {
@@ -65,6 +66,34 @@ Frame evaluate(const Model& model, double t, const EvaluateOptions& options) {
   Frame f;
   evaluate(model, t, f, options);
   return f;
+}
+
+DVec3 microtubule_end_nm(const Model& model, std::size_t mt, double t) {
+  const CapMicrotubule& m = model.microtubules->microtubules.at(mt);
+  const double s = std::clamp(m.length.length_um(t) * 1000.0, 0.0, m.lattice.length_nm());
+  return m.fiber.sample(s, t).position_nm;
+}
+
+namespace {
+
+// The end's mean over [t - w/2, t + w/2], by the midpoint rule: exact where the end moves at a constant
+// velocity, and at a kink of L(t) the velocity changes in kSamples small steps instead of one.
+DVec3 smoothed_end_nm(const Model& model, std::size_t mt, double t, double w) {
+  if (!(w > 0.0)) return microtubule_end_nm(model, mt, t);
+  constexpr int kSamples = 16;
+  DVec3 sum(0.0);
+  for (int i = 0; i < kSamples; ++i) sum += microtubule_end_nm(model, mt, t + w * ((i + 0.5) / kSamples - 0.5));
+  return sum / static_cast<double>(kSamples);
+}
+
+}  // namespace
+
+Vec3 camera_follow_offset(const Model& model, const CameraParams& c, double t) {
+  if (c.follow_microtubule < 0 || !model.microtubules) return Vec3(0.0f);
+  const auto mt = static_cast<std::size_t>(c.follow_microtubule);
+  if (mt >= model.microtubules->microtubules.size()) return Vec3(0.0f);
+  return Vec3(smoothed_end_nm(model, mt, t, c.follow_smoothing_s) -
+              smoothed_end_nm(model, mt, c.follow_from_s, c.follow_smoothing_s));
 }
 
 }  // namespace tubule

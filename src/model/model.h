@@ -36,4 +36,15 @@ struct EvaluateOptions {
 void evaluate(const Model& model, double t, Frame& out, const EvaluateOptions& options = {});
 Frame evaluate(const Model& model, double t, const EvaluateOptions& options = {});
 
+// The plus end of microtubule `mt` of the model at time t: its fiber's centreline at arc length L(t)
+// (clamped to the lattice), with the fiber's motion.
+DVec3 microtubule_end_nm(const Model& model, std::size_t mt, double t);
+
+// How far `camera` (a [camera] of the model's scene, perhaps edited since the model was built) moves at
+// time t with the microtubule it follows: the displacement since follow_from_s of that microtubule's plus
+// end, each averaged over follow_smoothing_s about its time. Zero when nothing is followed (or the index
+// is beyond the microtubules built: a network with fewer fibers than `count`), and exactly zero at
+// follow_from_s.
+Vec3 camera_follow_offset(const Model& model, const CameraParams& camera, double t);
+
 }  // namespace tubule

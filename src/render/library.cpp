@@ -50,6 +50,12 @@ Bounds animation_bounds(const Model& model, float pad_nm, const Selection& show)
   return b;
 }
 
+Camera scene_camera_at(const Model& model, const Scene& scene, double t, const Bounds& bounds) {
+  Camera c = camera_at(scene.camera, t, bounds, scene.render.depth_of_field);
+  c.position += camera_follow_offset(model, scene.camera, t);  // a translation: direction, focus and lens stay
+  return c;
+}
+
 std::string nothing_to_render(const Scene& scene) {
   if (scene.assembly || scene.dna || scene.microtubules) return "";
   return "the scene has nothing to render: its fiber network ([fibers]) carries no molecules until [microtubules] "

@@ -23,4 +23,9 @@ std::string nothing_to_render(const Scene& scene);
 // cell-scale scene pays for one frame's memory, not three.
 Bounds animation_bounds(const Model& model, float pad_nm, const Selection& show = {});
 
+// The camera of `scene` (the model's, or an edit of its [camera] and [render]) at time t: camera_at its
+// [camera] (framing `bounds` when it has no keys), moved with the microtubule end it follows
+// (camera_follow_offset). Bookmarks stay where they are.
+Camera scene_camera_at(const Model& model, const Scene& scene, double t, const Bounds& bounds);
+
 }  // namespace tubule

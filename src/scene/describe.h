@@ -127,7 +127,9 @@ void describe(V& v, Scene& s) {
   v.table({"molecule", "", "what the instances look like: built-in tubulin or a PDB/mmCIF structure, levels of detail"},
           s.molecule);
   v.table({"render", "", "image, sampling and shading; every effect can be switched off"}, s.render);
-  v.table({"camera", "", "the camera: framed automatically, or a keyframed path"}, s.camera);
+  v.table(
+      {"camera", "", "the camera: framed automatically, or a keyframed path; either may move with a microtubule end"},
+      s.camera);
 }
 
 }  // namespace tubule

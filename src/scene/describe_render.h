@@ -132,6 +132,19 @@ void describe(V& v, CameraParams& p) {
   v.table_array({"key", "", "camera path: keys of position, target, up, field of view, focus and aperture, "
                             "interpolated smoothly (Catmull-Rom) in time order"},
                 p.key);
+  group(v, "follow");
+  v.field({"follow_microtubule", "",
+           "the camera moves with this microtubule's plus end (its index, from 0), by the end's displacement since "
+           "follow_from_s; -1: it does not move",
+           -1, 1e9},
+          p.follow_microtubule);
+  v.field({"follow_from_s", "s", "the time at which the camera is where its keys (or the framing) put it", 0, kInf},
+          p.follow_from_s);
+  v.field({"follow_smoothing_s", "s",
+           "the followed end's position is averaged over this window about each time, so the camera eases "
+           "through a catastrophe or a rescue instead of jerking",
+           0, 1000},
+          p.follow_smoothing_s);
   group(v, "bookmarks");
   v.table_array({"bookmark", "",
                  "named views to return to (the viewer's bookmarks, keys 1-9; `tubule render "

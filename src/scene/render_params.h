@@ -102,6 +102,12 @@ struct CameraParams {
   Param aperture_nm = 0.0;  // lens radius (thin lens only)
   std::vector<CameraKey> key;  // [[camera.key]]: a keyframed camera path, in time order
   std::vector<CameraBookmark> bookmark;  // [[camera.bookmark]]: named views; they never move the camera
+  // The camera (its path, or the framing) moves with this microtubule's plus end: at time t by how far
+  // that end, averaged over follow_smoothing_s about t, has moved since follow_from_s (where the camera is
+  // as given). -1: it does not move. A shot composed on a growing or shrinking end stays on it.
+  std::int64_t follow_microtubule = -1;
+  double follow_from_s = 0.0;
+  double follow_smoothing_s = 1.0;  // so the camera eases through a catastrophe, a rescue or a trace's kinks
   bool operator==(const CameraParams&) const = default;
 };
 

@@ -179,12 +179,25 @@ static void validate_bookmarks(const CameraParams& c, const SceneLocations& wher
   }
 }
 
+// [camera] follow_microtubule: a microtubule of the scene.
+static void validate_follow(const Scene& scene, const SceneLocations& where, std::vector<Diagnostic>& errors) {
+  const std::int64_t i = scene.camera.follow_microtubule;
+  if (i < 0) return;
+  const std::string key = "camera.follow_microtubule";
+  if (!scene.microtubules)
+    errors.push_back({where.at(key), fmt::format("'{}' = {}: the scene has no [microtubules] to follow", key, i)});
+  else if (i >= scene.microtubules->count)
+    errors.push_back({where.at(key), fmt::format("'{}' = {} names no microtubule: there are {} (0 to {})", key, i,
+                                                 scene.microtubules->count, scene.microtubules->count - 1)});
+}
+
 void validate_scene(const Scene& scene, const SceneLocations& where, std::vector<Diagnostic>& errors,
                     std::vector<Diagnostic>& warnings) {
   auto err = [&](const std::string& path, std::string msg) { errors.push_back({where.at(path), std::move(msg)}); };
   auto warn = [&](const std::string& path, std::string msg) { warnings.push_back({where.at(path), std::move(msg)}); };
 
   validate_bookmarks(scene.camera, where, errors);
+  validate_follow(scene, where, errors);
 
   if (scene.fibers || scene.cell) validate_fiber_scene(scene, where, errors, warnings);
   if (scene.microtubules) validate_microtubules(scene, where, errors, warnings);

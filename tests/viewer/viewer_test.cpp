@@ -102,6 +102,13 @@ TEST(OrbitCamera, RecordedKeysReproduceTheViewAndStayInTimeOrder) {
   Camera c = camera_at(p, 1.0, Bounds{}, false);
   EXPECT_NEAR(glm::length(c.position - o.position()), 0.0f, 1e-2f);
   EXPECT_NEAR(c.fov_y_rad, o.fov_y_rad, 1e-5f);
+  // Where a followed end moves the path by `offset` at t, the key is the view less it, so that the path
+  // (the key plus the offset) shows the view again.
+  const Vec3 offset(3.0f, -2.0f, 40.0f);
+  p.key = {camera_key_of(o, 1.0, offset)};
+  Camera moved = camera_at(p, 1.0, Bounds{}, false);
+  EXPECT_NEAR(glm::length(moved.position + offset - o.position()), 0.0f, 1e-2f);
+  EXPECT_NEAR(glm::dot(moved.forward, c.forward), 1.0f, 1e-6f);
 }
 
 TEST(OrbitCamera, ABookmarkBringsBackTheViewWithTheScenesLens) {
