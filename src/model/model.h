@@ -42,8 +42,8 @@ DVec3 microtubule_end_nm(const Model& model, std::size_t mt, double t);
 
 // How far `camera` (a [camera] of the model's scene, perhaps edited since the model was built) moves at
 // time t with the microtubule it follows: the displacement since follow_from_s of that microtubule's plus
-// end, each averaged over follow_smoothing_s about its time. Zero when nothing is followed (or the index
-// is beyond the microtubules built: a network with fewer fibers than `count`), and exactly zero at
+// end, each averaged over follow_smoothing_s about its time. Zero when nothing is followed or the index
+// names no microtubule of the model (validation rejects that in a scene file), and exactly zero at
 // follow_from_s.
 Vec3 camera_follow_offset(const Model& model, const CameraParams& camera, double t);
 
