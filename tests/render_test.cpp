@@ -20,6 +20,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -1021,6 +1022,52 @@ TEST(Camera, FollowingEasesThroughACatastrophe) {
   };
   EXPECT_LT(largest_change(1.0), jump / 16.0 * 1.05);
   EXPECT_GT(largest_change(0.0), jump * 0.5);
+}
+
+TEST(SceneFiles, EveryExampleSceneShowsSomethingAtItsStartMiddleAndEnd) {
+  // An empty picture must not pass for a result: a camera fixed on a microtubule end that grows or
+  // shrinks out of view (the figure scenes before camera.follow_microtubule) left a movie blank for
+  // much of its length, and rendering the middle frame alone did not show it. Each animated example
+  // scene's first, middle and last frames, at 96x54 and 1 spp, must have pixels other than the
+  // background (the image's most common colour).
+  int checked = 0;
+  for (const auto& entry : fs::directory_iterator(test::scenes_dir())) {
+    if (entry.path().extension() != ".toml") continue;
+    const std::string name = entry.path().filename().string();
+    Scene scene;
+    try {
+      scene = read_scene_file(entry.path()).scene;
+    } catch (const InputError& e) {
+      if (std::string(e.what()).find("file not found") != std::string::npos) continue;  // 1tub.pdb not here
+      ADD_FAILURE() << name << ": " << e.what();
+      continue;
+    }
+    if (!nothing_to_render(scene).empty()) continue;  // a fiber network alone (tubule fibers --svg)
+    MoleculeLibrary library = build_library(scene);
+    float pad = 0.0f;
+    for (const auto& t : library.templates) pad = std::max(pad, t.bounding_radius_nm);
+    Model model = build_model(scene);
+    const Bounds bounds = animation_bounds(model, pad);
+    Renderer r(std::move(library));
+    const std::int64_t last = scene.frame_count() - 1;
+    for (std::int64_t k : {std::int64_t{0}, last / 2, last}) {
+      const double t = scene.frame_time(k);
+      Frame f = evaluate(model, t, {.defer_assembled = true});
+      RenderSettings s = render_settings_at(scene, t, k);
+      s.width = 96;
+      s.height = 54;
+      s.spp = 1;
+      const RgbImage img = r.render(f, scene_camera_at(model, scene, t, bounds), s);
+      std::map<std::array<std::uint8_t, 3>, int> colours;
+      for (std::size_t p = 0; p + 2 < img.rgb.size(); p += 3) ++colours[{img.rgb[p], img.rgb[p + 1], img.rgb[p + 2]}];
+      int most = 0;
+      for (const auto& [c, n] : colours) most = std::max(most, n);
+      const int others = img.width * img.height - most;
+      EXPECT_GE(others, 10) << name << " frame " << k << " (t = " << t << " s) shows nothing";
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 25) << checked;
 }
 
 TEST(Selection, ParsesWordsAndRejectsUnknownOnes) {
