@@ -175,12 +175,21 @@ void finish_pixels(const Accumulator& acc, const std::vector<float>& glow, const
                    std::size_t b, std::size_t e, std::uint8_t* out) {
   const SrgbTable& table = srgb_table();
   const float* colour = acc.colour.data();
+  // A pixel with its left neighbour's value gets its bytes: the background comes in long runs (61 % of
+  // a close-up, over 90 % of an overview), and the curve is a pure function of the value.
+  Vec3 last(std::numeric_limits<float>::quiet_NaN());  // equal to no value
+  std::uint8_t last_out[3] = {0, 0, 0};
   for (std::size_t p = b; p < e; ++p) {
     Vec3 x(colour[3 * p], colour[3 * p + 1], colour[3 * p + 2]);
     x *= inv;
     if (!glow.empty()) x += s.bloom_strength * Vec3(glow[3 * p], glow[3 * p + 1], glow[3 * p + 2]);
+    if (x == last) {
+      for (int c = 0; c < 3; ++c) out[3 * p + static_cast<std::size_t>(c)] = last_out[c];
+      continue;
+    }
     Vec3 y = tone_pixel_of<M>(x * s.exposure);
-    for (int c = 0; c < 3; ++c) out[3 * p + static_cast<std::size_t>(c)] = srgb8(table, y[c]);
+    for (int c = 0; c < 3; ++c) out[3 * p + static_cast<std::size_t>(c)] = last_out[c] = srgb8(table, y[c]);
+    last = x;
   }
 }
 
