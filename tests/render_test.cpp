@@ -1207,6 +1207,25 @@ up_y = 1.0
   fs::remove_all(d);
 }
 
+TEST(RenderCli, WarnsOfFramesThatShowOnlyTheBackground) {
+  // The sphere-pillar scene seen from a camera that looks away from it: every frame is background, and
+  // the render says so (exit 0: the frames are what was asked for), naming them. Framed, it does not.
+  fs::path d = temp_dir("blank");
+  fs::path away = write_scene(d, R"([[camera.key]]
+position_y_nm = 5000.0
+target_y_nm = 10000.0
+)");
+  RunResult r = run("render " + away.string() + " -o " + (d / "away").string() + " --frames 3:5 --size 48x28 --spp 1");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("3 of the 3 frames rendered show nothing but the background (frames 3-5)"), std::string::npos)
+      << r.output;
+  RunResult framed = run("render " + (test::scenes_dir() / "sphere-pillar.toml").string() + " -o " +
+                         (d / "framed").string() + " --frames 3:5 --size 48x28 --spp 1");
+  EXPECT_EQ(framed.status, 0) << framed.output;
+  EXPECT_EQ(framed.output.find("nothing but the background"), std::string::npos) << framed.output;
+  fs::remove_all(d);
+}
+
 TEST(RenderCli, BadInputGivesClearErrors) {
   fs::path d = temp_dir("bad");
   fs::create_directories(d);

@@ -82,6 +82,18 @@ std::string clock_text(double s) {
   return t >= 3600 ? fmt::format("{}:{:02}:{:02}", t / 3600, t / 60 % 60, t % 60) : fmt::format("{}:{:02}", t / 60, t % 60);
 }
 
+// Sorted frame indices as "frames 0-24, 40" ("frame 7" for one).
+std::string frame_ranges(const std::vector<std::int64_t>& frames) {
+  std::vector<std::string> parts;
+  for (std::size_t i = 0; i < frames.size();) {
+    std::size_t j = i;
+    while (j + 1 < frames.size() && frames[j + 1] == frames[j] + 1) ++j;
+    parts.push_back(j == i ? fmt::format("{}", frames[i]) : fmt::format("{}-{}", frames[i], frames[j]));
+    i = j + 1;
+  }
+  return fmt::format("{} {}", frames.size() == 1 ? "frame" : "frames", fmt::join(parts, ", "));
+}
+
 }  // namespace
 
 void add_render_command(CLI::App& app, GlobalOptions& global) {
@@ -149,6 +161,7 @@ void add_render_command(CLI::App& app, GlobalOptions& global) {
     bool tty = isatty(2);
     auto start = std::chrono::steady_clock::now();
     std::int64_t done = 0, skipped = 0, total = last - first + 1;
+    std::vector<std::int64_t> blank;  // rendered frames that show only the background
     Frame frame;
     for (std::int64_t k = first; k <= last; ++k) {
       auto path = dir / fmt::format("frame_{:05}.png", k);
@@ -176,6 +189,7 @@ void add_render_command(CLI::App& app, GlobalOptions& global) {
         Camera cam = view ? bookmark_camera(scene.camera, *view, t, scene.render.depth_of_field)
                           : scene_camera_at(model, scene, t, bounds);
         img = renderer.render(frame, cam, s);
+        if (is_uniform(img)) blank.push_back(k);
         write_png(path, img);
         ++done;
         if (opts->stats) {
@@ -203,6 +217,14 @@ void add_render_command(CLI::App& app, GlobalOptions& global) {
       fmt::print(stderr, "{}rendered {} frame{} ({} already there, kept) at {}x{}, {} spp in {} to {}{}\n", tty ? "\n" : "",
                  done, done == 1 ? "" : "s", skipped, width, height, spp, clock_text(el), dir.string(),
                  video ? fmt::format("; video {}", opts->video) : "");
+      // An empty picture must not pass for a result unremarked.
+      if (!blank.empty())
+        fmt::print(stderr,
+                   "warning: {}: {} of the {} frames rendered show nothing but the background ({}): the camera sees "
+                   "none of the scene there (a [[camera.key]] path, or camera.follow_microtubule for a growing or "
+                   "shrinking end, keeps it in view)\n",
+                   scene.source.empty() ? "<built-in default scene>" : scene.source, blank.size(), done,
+                   frame_ranges(blank));
     }
   });
 }

@@ -233,6 +233,12 @@ RgbImage finish_image(const Accumulator& acc, const FinishSettings& s) {
   return out;
 }
 
+bool is_uniform(const RgbImage& img) {
+  for (std::size_t p = 3; p + 2 < img.rgb.size(); p += 3)
+    if (img.rgb[p] != img.rgb[0] || img.rgb[p + 1] != img.rgb[1] || img.rgb[p + 2] != img.rgb[2]) return false;
+  return true;
+}
+
 RgbImage upscale(const RgbImage& img, int width, int height) {
   RgbImage out;
   out.width = width;

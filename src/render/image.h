@@ -52,6 +52,9 @@ Vec3 tone_pixel(Vec3 linear, ToneMap m);
 // Nearest-neighbour enlargement (the progressive viewer's reduced-resolution first pass).
 RgbImage upscale(const RgbImage& img, int width, int height);
 
+// Whether every pixel has one colour: a rendered frame that shows nothing but its background.
+bool is_uniform(const RgbImage& img);
+
 // Encodes to PNG (compression level 1). Throws InputError naming the path if it cannot be written.
 std::string encode_png(const RgbImage& img);
 void write_png(const std::filesystem::path& path, const RgbImage& img);
