@@ -104,6 +104,7 @@ void upload(App& app, const WorkerImage& shown) {
   app.shown_request = shown.request;
   app.shown_samples = shown.samples;
   app.shown_converged = shown.converged;
+  app.shown_blank = is_uniform(img);
 }
 
 // The image on screen is the newest request's, with all its samples.
@@ -211,15 +212,15 @@ void write_status(App& app, double elapsed_s) {
       "scene_generation = {}\nreloads = {}\nreload_failures = {}\nsaves = {}\nmodel_builds = {}\n"
       "library_builds = {}\nreload_error = {}\nedit_error = {}\nrender_error = {}\npicks = {}\nselected = {}\n"
       "selection = {}\nhighlight = {}\ncamera = {}\nrequest = {}\nbookmarks = {}\noverrides = {}\ndata_mt = {}\n"
-      "trace_path = {}\ndata_message = {}\ndata_error = {}\n",
-      app.frames, app.ui_fps, elapsed_s, app.t, app.playing, app.shown_samples, w.max_samples, shown_up_to_date(app, w), w.images,
-      app.has_image, app.tex_w, app.tex_h, w.instances, app.scene_generation, app.reloads, app.reload_failures,
-      app.saves, w.model_builds, w.library_builds, one_line(app.reload_error), one_line(app.edit_error),
-      one_line(w.error), app.picks, app.selected ? app.selected->instance : -2,
+      "trace_path = {}\ndata_message = {}\ndata_error = {}\nblank = {}\n",
+      app.frames, app.ui_fps, elapsed_s, app.t, app.playing, app.shown_samples, w.max_samples, shown_up_to_date(app, w),
+      w.images, app.has_image, app.tex_w, app.tex_h, w.instances, app.scene_generation, app.reloads,
+      app.reload_failures, app.saves, w.model_builds, w.library_builds, one_line(app.reload_error),
+      one_line(app.edit_error), one_line(w.error), app.picks, app.selected ? app.selected->instance : -2,
       app.selected ? one_line(pick_text(*app.selected)) : "", app.good.render.highlight,
       app.follow_scene_camera ? "scene" : "free", w.newest_request, app.good.camera.bookmark.size(),
       app.good.microtubules ? app.good.microtubules->overrides.size() : 0, app.data_mt, app.trace_path,
-      one_line(app.data_message), one_line(app.data_error));
+      one_line(app.data_message), one_line(app.data_error), app.has_image && app.shown_blank);
   try {
     write_file_atomically(app.opt.status_path, text);
   } catch (const std::exception&) {

@@ -71,6 +71,7 @@ struct App {
   std::uint64_t shown_request = 0;
   int shown_samples = 0;
   bool shown_converged = false;
+  bool shown_blank = false;  // it shows nothing but the background (the overlay says how to find the scene)
   ImVec2 image_min{0, 0}, image_max{0, 0};
 
   // Key presses from GLFW's callback (key, mods): ImGui 1.86 has no input queue and misses a press

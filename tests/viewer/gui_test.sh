@@ -14,6 +14,8 @@
 #     microtubule 0 (a [[microtubules.override]]), the image changes, the saved scene has it.
 #  6. Reload: editing the file on disk changes the view; an invalid edit shows an error and keeps the
 #     previous scene (the image stays as it was; saving writes the last good value).
+#  7. A camera that sees only empty space is reported (status blank = true, a hint over the image), and
+#     R frames the scene.
 # Every wait is bounded; exit 77 (skipped) only when Xvfb or xdotool is not installed.
 set -u
 BIN=$(realpath "$1")
@@ -290,6 +292,40 @@ echo "ok 6: reload changed $changed pixels; invalid edit kept the image ($kept p
 xdotool key ctrl+q
 for _ in $(seq 50); do kill -0 "$viewer_pid" 2>/dev/null || break; sleep 0.1; done
 if kill -0 "$viewer_pid" 2>/dev/null; then fail "Ctrl+Q did not close the viewer"; fi
+wait "$viewer_pid" || fail "the viewer exited with $?"
+viewer_pid=""
+
+# --- 7. a view of empty space says so, and R frames the scene ------------------------------------
+cat >away.toml <<'TOML'
+[scene]
+duration_s = 1.0
+[assembly]
+count = 50
+[[assembly.state]]
+kind = "scatter"
+[[assembly.state]]
+kind = "sphere"
+[[assembly.transition]]
+start_s = 0.0
+end_s = 1.0
+[[camera.key]]
+position_y_nm = 5000.0
+target_y_nm = 10000.0
+TOML
+rm -f status map  # the last viewer's
+"$BIN" view away.toml --size 960x600 --render-scale 0.4 --status status --widget-map map --quit-after 60 \
+  >viewer.log 2>&1 &
+viewer_pid=$!
+wait_for 30 "the first converged image of the camera looking away" status_is converged true
+status_is blank true || fail "a view of empty space is not reported as blank"
+wid=$(timeout 10 xdotool search --sync --name "tubule view" | head -1)
+[ -n "$wid" ] || fail "no window named 'tubule view'"
+read -r ix iy <<<"$(centre image)"
+xdotool mousemove --window "$wid" "$ix" "$iy" key r
+wait_for 20 "R to frame the scene (an image that is not blank)" status_is blank false
+echo "ok 7: the view of empty space was reported, and R framed the scene"
+xdotool key ctrl+q
+for _ in $(seq 50); do kill -0 "$viewer_pid" 2>/dev/null || break; sleep 0.1; done
 wait "$viewer_pid" || fail "the viewer exited with $?"
 viewer_pid=""
 echo "PASS"
