@@ -296,18 +296,8 @@ wait "$viewer_pid" || fail "the viewer exited with $?"
 viewer_pid=""
 
 # --- 7. a view of empty space says so, and R frames the scene ------------------------------------
-cat >away.toml <<'TOML'
-[scene]
-duration_s = 1.0
-[assembly]
-count = 50
-[[assembly.state]]
-kind = "scatter"
-[[assembly.state]]
-kind = "sphere"
-[[assembly.transition]]
-start_s = 0.0
-end_s = 1.0
+cp "$SRC/scenes/sphere-pillar.toml" away.toml  # the Fig. 2c assembly, framed by default; here looked away from
+cat >>away.toml <<'TOML'
 [[camera.key]]
 position_y_nm = 5000.0
 target_y_nm = 10000.0
