@@ -195,6 +195,19 @@ TEST(SceneErrors, TheFollowedMicrotubuleMustExist) {
   EXPECT_TRUE(contains(errors_of("[microtubules]\n[camera]\nfollow_microtubule = -2\n"), "out of range"));
 }
 
+TEST(SceneErrors, AScaleBeyondTheMachinesMemoryIsRefusedNamingTheKeys) {
+  // 100,000 microtubules of 1 mm: 3e11 monomers, terabytes, on any machine. A clear error instead of a
+  // process the system kills after minutes.
+  auto errors = errors_of("[microtubules]\ncount = 100000\nlayout = \"aster\"\nfiber_length_um = 1000.0\n");
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_TRUE(contains(errors,
+                       "test.toml:2:9: 'microtubules.count' = 100000: microtubules up to 1000 um long hold up to "
+                       "3.2e+11 tubulin monomers"));
+  EXPECT_TRUE(contains(errors, "make 'microtubules.count' or 'microtubules.fiber_length_um' smaller"));
+  // The benchmark's cell (300 x 30 um, 28.8 M monomers) is well within.
+  EXPECT_NO_THROW(read_scene_file(test::source_dir() / "bench" / "cell-300.toml"));
+}
+
 TEST(SceneErrors, SyntaxErrorsHaveAPosition) {
   auto errors = errors_of("[scene\nfps = 3\n");
   ASSERT_EQ(errors.size(), 1u);

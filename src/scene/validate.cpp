@@ -6,6 +6,7 @@
 #include "scene/render_params.h"
 #include "scene/validate_fiber.h"
 
+#include <unistd.h>
 #include <cmath>
 
 namespace tubule {
@@ -148,6 +149,22 @@ static void validate_microtubules(const Scene& scene, const SceneLocations& wher
     max_length_um = scene.fibers->max_length_um;
     max_length_key = "fibers.max_length_um";
   }
+  // What the lattices can hold, against this machine's memory. Rendering costs about 16 bytes per
+  // lattice monomer, the deferred rows included (docs/performance.md: 9 at 1,500 x 30 um, 16 through the
+  // final frame from inside cell-300), so a scene far beyond the memory is refused here, with the keys
+  // to change, instead of being killed by the system after minutes (99,999 x 30 um was, at 24 GiB).
+  const double monomers = static_cast<double>(m.count) * max_length_um * 1000.0 / m.lattice.dimer_length_nm *
+                          static_cast<double>(m.lattice.protofilaments) * 2.0;
+  const double memory = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
+  constexpr double kBytesPerMonomer = 16.0, kGiB = 1024.0 * 1024.0 * 1024.0;
+  if (memory > 0.0 && monomers * kBytesPerMonomer > memory)
+    err("microtubules.count",
+        fmt::format(
+            "'microtubules.count' = {}: microtubules up to {} um long hold up to {:.2g} tubulin monomers, about "
+            "{:.0f} GiB to render, and this machine has {:.0f} GiB: make 'microtubules.count' or '{}' smaller "
+            "(here at most about {:.2g} monomers)",
+            m.count, max_length_um, monomers, monomers * kBytesPerMonomer / kGiB, memory / kGiB, max_length_key,
+            memory / kBytesPerMonomer));
   validate_dynamics(scene, m.dynamics, "microtubules.dynamics.", max_length_um, max_length_key, where, errors, warnings);
   for (std::size_t k = 0; k < m.overrides.size(); ++k) {
     const DynamicsOverride& o = m.overrides[k];
