@@ -196,14 +196,20 @@ TEST(SceneErrors, TheFollowedMicrotubuleMustExist) {
 }
 
 TEST(SceneErrors, AScaleBeyondTheMachinesMemoryIsRefusedNamingTheKeys) {
-  // 100,000 microtubules of 1 mm: 3e11 monomers, terabytes, on any machine. A clear error instead of a
-  // process the system kills after minutes.
+  // 100,000 microtubules of 1 mm: 3e11 monomers, terabytes, on any machine (validate_memory.h). A clear
+  // error instead of a process the system kills after minutes.
   auto errors = errors_of("[microtubules]\ncount = 100000\nlayout = \"aster\"\nfiber_length_um = 1000.0\n");
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_TRUE(contains(errors,
                        "test.toml:2:9: 'microtubules.count' = 100000: microtubules up to 1000 um long hold up to "
                        "3.2e+11 tubulin monomers"));
-  EXPECT_TRUE(contains(errors, "make 'microtubules.count' or 'microtubules.fiber_length_um' smaller"));
+  EXPECT_TRUE(contains(errors, "make 'microtubules.count' or 'microtubules.fiber_length_um' about"));
+  // A fiber network of 10^6 walks of 10 cm: the same, at its own keys.
+  auto fibers = errors_of("[fibers]\ncount = 1000000\nmax_length_um = 100000.0\n");
+  ASSERT_EQ(fibers.size(), 1u);
+  EXPECT_TRUE(
+      contains(fibers, "test.toml:2:9: 'fibers.count' = 1000000: fibers up to 100000 um long, 1e+11 um in all"));
+  EXPECT_TRUE(contains(fibers, "make 'fibers.count' or 'fibers.max_length_um' about"));
   // The benchmark's cell (300 x 30 um, 28.8 M monomers) is well within.
   EXPECT_NO_THROW(read_scene_file(test::source_dir() / "bench" / "cell-300.toml"));
 }

@@ -1,10 +1,11 @@
 // Checks that span several keys of a scene (single keys are checked against their ranges by the reader).
-#include "scene/locations.h"
 #include "core/strings.h"
 #include "dynamics/trace_csv.h"
 #include "lattice/lattice_spec.h"
+#include "scene/locations.h"
 #include "scene/render_params.h"
 #include "scene/validate_fiber.h"
+#include "scene/validate_memory.h"
 
 #include <unistd.h>
 #include <cmath>
@@ -17,6 +18,11 @@ void validate_dna(const Scene& scene, const SceneLocations& where, std::vector<D
   auto err = [&](const std::string& path, std::string msg) { errors.push_back({where.at(path), std::move(msg)}); };
   auto warn = [&](const std::string& path, std::string msg) { warnings.push_back({where.at(path), std::move(msg)}); };
   const DnaParams& d = *scene.dna;
+  // Six instances per base pair (bases, sugars, phosphates), about 1.7 KB each pair to render (measured
+  // at 10^6 pairs: 1.7 GiB, 6 s a frame).
+  check_fits_memory(where, errors, "dna.base_pairs", std::to_string(d.base_pairs),
+                    fmt::format("{:.2g} base pairs to render", static_cast<double>(d.base_pairs)),
+                    2048.0 * static_cast<double>(d.base_pairs), "'dna.base_pairs'");
   for (char c : d.sequence) {
     if (std::string_view("ACGTacgt").find(c) == std::string_view::npos) {
       err("dna.sequence", fmt::format("'dna.sequence' may hold only the letters A, C, G and T, found '{}'", c));
@@ -149,22 +155,15 @@ static void validate_microtubules(const Scene& scene, const SceneLocations& wher
     max_length_um = scene.fibers->max_length_um;
     max_length_key = "fibers.max_length_um";
   }
-  // What the lattices can hold, against this machine's memory. Rendering costs about 16 bytes per
-  // lattice monomer, the deferred rows included (docs/performance.md: 9 at 1,500 x 30 um, 16 through the
-  // final frame from inside cell-300), so a scene far beyond the memory is refused here, with the keys
-  // to change, instead of being killed by the system after minutes (99,999 x 30 um was, at 24 GiB).
+  // The lattices' monomers at about 16 bytes each to render, the deferred rows included (9 measured at
+  // 1,500 x 30 um, 16 through the final frame from inside cell-300; 99,999 x 30 um ran 70 s before the
+  // system killed it at 24 GiB).
   const double monomers = static_cast<double>(m.count) * max_length_um * 1000.0 / m.lattice.dimer_length_nm *
                           static_cast<double>(m.lattice.protofilaments) * 2.0;
-  const double memory = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
-  constexpr double kBytesPerMonomer = 16.0, kGiB = 1024.0 * 1024.0 * 1024.0;
-  if (memory > 0.0 && monomers * kBytesPerMonomer > memory)
-    err("microtubules.count",
-        fmt::format(
-            "'microtubules.count' = {}: microtubules up to {} um long hold up to {:.2g} tubulin monomers, about "
-            "{:.0f} GiB to render, and this machine has {:.0f} GiB: make 'microtubules.count' or '{}' smaller "
-            "(here at most about {:.2g} monomers)",
-            m.count, max_length_um, monomers, monomers * kBytesPerMonomer / kGiB, memory / kGiB, max_length_key,
-            memory / kBytesPerMonomer));
+  check_fits_memory(where, errors, "microtubules.count", std::to_string(m.count),
+                    fmt::format("microtubules up to {} um long hold up to {:.2g} tubulin monomers to render",
+                                max_length_um, monomers),
+                    16.0 * monomers, fmt::format("'microtubules.count' or '{}'", max_length_key));
   validate_dynamics(scene, m.dynamics, "microtubules.dynamics.", max_length_um, max_length_key, where, errors, warnings);
   for (std::size_t k = 0; k < m.overrides.size(); ++k) {
     const DynamicsOverride& o = m.overrides[k];
@@ -236,6 +235,10 @@ void validate_scene(const Scene& scene, const SceneLocations& where, std::vector
   if (scene.dna) validate_dna(scene, where, errors, warnings);
   if (!scene.assembly) return;
   const AssemblyParams& a = *scene.assembly;
+  // About 300 bytes a molecule to render (measured at 10^7 molecules: 3 GiB, 12 s a frame).
+  check_fits_memory(where, errors, "assembly.count", std::to_string(a.count),
+                    fmt::format("{:.2g} molecules to render", static_cast<double>(a.count)),
+                    400.0 * static_cast<double>(a.count), "'assembly.count'");
   if (a.states.size() < 2) {
     err("assembly", fmt::format("'assembly' needs at least two [[assembly.state]] tables, found {}", a.states.size()));
     return;

@@ -2,6 +2,7 @@
 
 #include "fiber/compartment.h"
 #include "fiber/network.h"
+#include "scene/validate_memory.h"
 
 #include <fmt/format.h>
 
@@ -94,6 +95,14 @@ void validate_fiber_scene(const Scene& scene, const SceneLocations& where, std::
   if (f.step_um > f.max_length_um)
     err("fibers.step_um", fmt::format("'fibers.step_um' = {} is longer than 'fibers.max_length_um' = {}", f.step_um,
                                       f.max_length_um));
+  // A fiber's spline, its 20 nm arc-length table and the walk cost about 5.2 KB per um plus 0.29 KB per um
+  // per step (measured, `tubule fibers --svg`: 1000 x 1000 um took 5.8 GiB at 0.5 um steps, 8.1 GiB at
+  // 0.1; 10,000 x 1000 um at 0.1 was killed by the system after 60 s at 24 GiB).
+  const double fiber_um = static_cast<double>(f.count) * f.max_length_um;
+  check_fits_memory(
+      where, errors, "fibers.count", std::to_string(f.count),
+      fmt::format("fibers up to {} um long, {:.2g} um in all in steps of {} um", f.max_length_um, fiber_um, f.step_um),
+      fiber_um * (6.0 + 0.3 / f.step_um) * 1024.0, "'fibers.count' or 'fibers.max_length_um'");
   if (!comp) return;
   for (const OriginPoint& o : origin_points(f.origin)) {
     if (!comp->contains(o.position_nm))
