@@ -164,6 +164,17 @@ static void validate_microtubules(const Scene& scene, const SceneLocations& wher
                     fmt::format("microtubules up to {} um long hold up to {:.2g} tubulin monomers to render",
                                 max_length_um, monomers),
                     16.0 * monomers, fmt::format("'microtubules.count' or '{}'", max_length_key));
+  // Stochastic histories keep every event from -warmup_s to the end: about 0.5 bytes per microtubule per
+  // simulated second at the default rates (measured: 10,000 x 1.09e6 s, 5.2 GiB, 25 s), counted as 1.
+  if (m.dynamics.source == LengthSource::Stochastic) {
+    const double mt_s = static_cast<double>(m.count) * (m.dynamics.warmup_s + scene.scene.duration_s);
+    check_fits_memory(
+        where, errors, "microtubules.count", std::to_string(m.count),
+        fmt::format("stochastic histories of {:.3g} s each ('microtubules.dynamics.warmup_s' = {} before "
+                    "the scene's {} s)",
+                    m.dynamics.warmup_s + scene.scene.duration_s, m.dynamics.warmup_s, scene.scene.duration_s),
+        mt_s, "'microtubules.count' or 'microtubules.dynamics.warmup_s'");
+  }
   validate_dynamics(scene, m.dynamics, "microtubules.dynamics.", max_length_um, max_length_key, where, errors, warnings);
   for (std::size_t k = 0; k < m.overrides.size(); ++k) {
     const DynamicsOverride& o = m.overrides[k];
