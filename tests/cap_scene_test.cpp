@@ -120,6 +120,16 @@ TEST(CapScenes, SimulateThenFitFromTheCommandLine) {
   EXPECT_NE(none.output.find("give --preset NAME"), std::string::npos);
   RunResult list = run("simulate --list-presets");
   EXPECT_NE(list.output.find("Cassimeris, Pryer & Salmon 1988"), std::string::npos);
+  // 10^7 s sampled every 0.1 ms: 10^11 samples, terabytes. Refused before simulating, with a file not
+  // written.
+  std::filesystem::path huge = std::filesystem::temp_directory_path() / "tubule_simulate_huge.csv";
+  RunResult dense =
+      run("simulate --preset cassimeris1988-invivo --duration-s 1e7 --sample-s 0.0001 -o " + huge.string());
+  EXPECT_EQ(dense.status, 1);
+  EXPECT_NE(dense.output.find("--sample-s 0.0001: 1e+11 samples over --duration-s 10000000 need about"),
+            std::string::npos)
+      << dense.output;
+  EXPECT_FALSE(std::filesystem::exists(huge));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include "dynamics/instability.h"
 #include "dynamics/trace_csv.h"
 #include "dynamics/trace_svg.h"
+#include "scene/validate_memory.h"
 
 #include <fmt/format.h>
 
@@ -99,6 +100,17 @@ void add_simulate_command(CLI::App& app, GlobalOptions& global) {
         ds.push_back({{}, m});
       }
       throw InputError(std::move(ds));
+    }
+    // A sampled trace holds every sample, about 60 bytes each with its CSV line (measured: 10^7 samples,
+    // 0.57 GiB): refuse one beyond this machine's memory before simulating, not after minutes.
+    if (const double memory = physical_memory_bytes(); o->sample_s > 0.0 && memory > 0.0) {
+      const double samples = o->duration_s / o->sample_s + 1.0;
+      if (samples * 64.0 > memory)
+        throw InputError(
+            {}, fmt::format("--sample-s {}: {:.3g} samples over --duration-s {} need about {:.0f} GiB, and "
+                            "this machine has {:.0f} GiB: sample about {:.3g} times less often",
+                            o->sample_s, samples, o->duration_s, samples * 64.0 / (1 << 30), memory / (1 << 30),
+                            samples * 64.0 / memory));
     }
     RandomStream rng(static_cast<std::uint64_t>(o->seed), 0, 0, Purpose::Dynamics);
     LengthTrace exact = simulate_instability(p, o->duration_s, rng);
