@@ -1,8 +1,9 @@
 // What a scene will need of this machine's memory, checked before any work: a scene far beyond it (every
 // key within its own range, the product of them not) is refused with the keys to change, instead of
-// running for minutes until the system kills it. The bytes per unit (a monomer, a micrometre of fiber, a
-// base pair, a molecule) are measured peaks of rendering or drawing on the development VM
-// (docs/performance.md, "memory per unit of a scene"), rounded up.
+// running for minutes until the system kills it. The bytes per unit (a lattice monomer, a micrometre of
+// fiber, a microtubule-second of stochastic history, a base pair, a molecule) are measured peaks of
+// rendering or drawing on the development VM (docs/performance.md, "Memory per unit of a scene"),
+// rounded up.
 #pragma once
 
 #include "scene/locations.h"
