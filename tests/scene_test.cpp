@@ -220,6 +220,26 @@ TEST(SceneErrors, AScaleBeyondTheMachinesMemoryIsRefusedNamingTheKeys) {
   EXPECT_NO_THROW(read_scene_file(test::source_dir() / "bench" / "cell-300.toml"));
 }
 
+TEST(SceneErrors, SwappedThresholdsAreWarnedOfAtTheKeyGiven) {
+  auto warnings_of = [](const std::string& toml) {
+    std::vector<std::string> out;
+    for (const Diagnostic& d : read_scene_string(toml, "test.toml").warnings) out.push_back(d.to_string());
+    return out;
+  };
+  const std::string dna = "[dna]\n";
+  auto lod = warnings_of(dna + "[molecule]\nlod_beads_below_px = 100.0\n");
+  ASSERT_EQ(lod.size(), 1u);
+  EXPECT_EQ(lod[0],
+            "test.toml:3:22: 'molecule.lod_beads_below_px' = 100 is above 'molecule.lod_residues_below_px' = 60: "
+            "the levels between them are never drawn (the thresholds go from the finest level down: residues, "
+            "beads, blob)");
+  auto blend = warnings_of(dna + "[render]\ncolour_blend_start_nm = 9000.0\n");
+  ASSERT_EQ(blend.size(), 1u);
+  EXPECT_TRUE(blend[0].starts_with("test.toml:3:25: 'render.colour_blend_end_nm' = 8000 is before")) << blend[0];
+  EXPECT_TRUE(
+      warnings_of(dna + "[molecule]\nlod_beads_below_px = 30.0\n[render]\ncolour_blend_end_nm = 9000.0\n").empty());
+}
+
 TEST(SceneErrors, SyntaxErrorsHaveAPosition) {
   auto errors = errors_of("[scene\nfps = 3\n");
   ASSERT_EQ(errors.size(), 1u);

@@ -8,6 +8,7 @@
 #include "scene/validate_memory.h"
 
 #include <unistd.h>
+#include <array>
 #include <cmath>
 
 namespace tubule {
@@ -206,6 +207,32 @@ static void validate_bookmarks(const CameraParams& c, const SceneLocations& wher
   }
 }
 
+// Values whose order matters, where a swap is allowed but is probably a slip: warnings, naming what the
+// picture will show instead.
+static void validate_orders(const Scene& scene, const SceneLocations& where, std::vector<Diagnostic>& warnings) {
+  // At whichever of the two keys the file sets (the other may be a default).
+  auto warn = [&](const std::string& a, const std::string& b, std::string msg) {
+    warnings.push_back({where.at(where.keys.count(a) || !where.keys.count(b) ? a : b), std::move(msg)});
+  };
+  const MoleculeParams& m = scene.molecule;
+  const std::array<std::pair<const char*, double>, 3> lod = {{{"lod_residues_below_px", m.lod_residues_below_px},
+                                                              {"lod_beads_below_px", m.lod_beads_below_px},
+                                                              {"lod_blob_below_px", m.lod_blob_below_px}}};
+  for (std::size_t k = 1; k < lod.size(); ++k)
+    if (lod[k].second > lod[k - 1].second)
+      warn(std::string("molecule.") + lod[k].first, std::string("molecule.") + lod[k - 1].first,
+           fmt::format("'molecule.{}' = {} is above 'molecule.{}' = {}: the levels between them are never drawn (the "
+                       "thresholds go from the finest level down: residues, beads, blob)",
+                       lod[k].first, lod[k].second, lod[k - 1].first, lod[k - 1].second));
+  const RenderParams& r = scene.render;
+  if (!r.colour_blend_start_nm.animated() && !r.colour_blend_end_nm.animated() &&
+      r.colour_blend_end_nm.value < r.colour_blend_start_nm.value)
+    warn("render.colour_blend_end_nm", "render.colour_blend_start_nm",
+         fmt::format("'render.colour_blend_end_nm' = {} is before 'render.colour_blend_start_nm' = {}: the colours "
+                     "switch to one tone per microtubule at the start distance instead of blending",
+                     r.colour_blend_end_nm.value, r.colour_blend_start_nm.value));
+}
+
 // [camera] follow_microtubule: a microtubule of the scene.
 static void validate_follow(const Scene& scene, const SceneLocations& where, std::vector<Diagnostic>& errors) {
   const std::int64_t i = scene.camera.follow_microtubule;
@@ -225,6 +252,7 @@ void validate_scene(const Scene& scene, const SceneLocations& where, std::vector
 
   validate_bookmarks(scene.camera, where, errors);
   validate_follow(scene, where, errors);
+  validate_orders(scene, where, warnings);
 
   if (scene.fibers || scene.cell) validate_fiber_scene(scene, where, errors, warnings);
   if (scene.microtubules) validate_microtubules(scene, where, errors, warnings);
