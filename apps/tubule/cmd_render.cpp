@@ -221,8 +221,8 @@ void add_render_command(CLI::App& app, GlobalOptions& global) {
       if (!blank.empty())
         fmt::print(stderr,
                    "warning: {}: {} of the {} frames rendered show nothing but the background ({}): the camera sees "
-                   "none of the scene there (a [[camera.key]] path, or camera.follow_microtubule for a growing or "
-                   "shrinking end, keeps it in view)\n",
+                   "none of the scene there, or render.exposure or the fog hides it (a [[camera.key]] path, or "
+                   "camera.follow_microtubule for a growing or shrinking end, keeps the scene in view)\n",
                    scene.source.empty() ? "<built-in default scene>" : scene.source, blank.size(), done,
                    frame_ranges(blank));
     }

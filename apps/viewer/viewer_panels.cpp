@@ -468,7 +468,9 @@ void draw_overlay(App& app) {
   if (!app.status.error.empty()) error_box("cannot render:", app.status.error);
   if (app.has_image && app.shown_blank && app.status.error.empty()) {
     // A view of empty space looks like a broken viewer: say so, and how to get back.
-    const char* hint = "nothing in view: the camera sees none of the scene (R frames the whole scene)";
+    const char* hint =
+        "nothing in view: the camera sees none of the scene, or the exposure or the fog hides it "
+        "(R frames the whole scene)";
     ImVec2 size = ImGui::CalcTextSize(hint);
     dl->AddRectFilled(ImVec2(p.x - 4, p.y - 2), ImVec2(p.x + size.x + 4, p.y + size.y + 2), IM_COL32(0, 0, 0, 160));
     dl->AddText(p, IM_COL32(230, 230, 230, 255), hint);
