@@ -156,6 +156,66 @@ TEST(Gltf, AnimatedFormHasOneNodePerInstanceAndOneKeyPerFrame) {
   fs::remove(p);
 }
 
+TEST(Gltf, TheCameraIsAPerspectiveCameraKeyedWithTheInstances) {
+  // A camera that slides along +x while looking along the scene's +x (up +z): in glTF (+y up) its node
+  // moves along +x, and its rotation turns the camera's own -z (where a glTF camera looks) to +x and its
+  // +y to +y.
+  auto owner = dna_case(4);
+  GlbCase& s = *owner;
+  fs::path p = fs::temp_directory_path() / "tubule_gltf_camera.glb";
+  GltfOptions o = animated_blobs(2, 8, s.scene.scene.fps);
+  o.camera = [](std::int64_t frame) {
+    return GltfCameraPose{Vec3(10.0f * static_cast<float>(frame), -3.0f, 7.0f), Vec3(1, 0, 0), Vec3(0, 0, 1), 0.5f};
+  };
+  o.aspect_ratio = 2.0;
+  write_glb(p, s.library, s.source, o, s.colour);
+  tinygltf::Model m = load(p);
+  ASSERT_EQ(m.cameras.size(), 1u);
+  EXPECT_EQ(m.cameras[0].type, "perspective");
+  EXPECT_NEAR(m.cameras[0].perspective.yfov, 0.5, 1e-6);
+  EXPECT_NEAR(m.cameras[0].perspective.aspectRatio, 2.0, 1e-6);
+  ASSERT_EQ(m.nodes.size(), 25u);  // 24 instances and the camera
+  int node = -1;
+  for (std::size_t i = 0; i < m.nodes.size(); ++i)
+    if (m.nodes[i].camera == 0) node = static_cast<int>(i);
+  ASSERT_GE(node, 0);
+  EXPECT_EQ(m.animations[0].channels.size(), 48u + 2u);
+  int keyed = 0;
+  for (const auto& c : m.animations[0].channels) {
+    if (c.target_node != node) continue;
+    ++keyed;
+    const auto& sampler = m.animations[0].samplers[c.sampler];
+    ASSERT_EQ(m.accessors[sampler.output].count, 7u);  // frames 2..8
+    const float* v = floats(m, sampler.output);
+    if (c.target_path == "translation") {
+      EXPECT_FLOAT_EQ(v[0], 20.0f);  // frame 2: (20, -3, 7) -> (20, 7, 3)
+      EXPECT_FLOAT_EQ(v[1], 7.0f);
+      EXPECT_FLOAT_EQ(v[2], 3.0f);
+      EXPECT_FLOAT_EQ(v[6 * 3], 80.0f);  // frame 8
+    } else {
+      ASSERT_EQ(c.target_path, "rotation");
+      Quat q(v[3], v[0], v[1], v[2]);  // glTF: x, y, z, w
+      Vec3 looks = q * Vec3(0, 0, -1), up = q * Vec3(0, 1, 0);
+      EXPECT_NEAR(looks.x, 1.0f, 1e-5f);
+      EXPECT_NEAR(up.y, 1.0f, 1e-5f);
+    }
+  }
+  EXPECT_EQ(keyed, 2);
+  // The instanced form places the camera once; no camera source, no camera.
+  GltfOptions still;
+  still.lod = Lod::Blob;
+  still.first_frame = still.last_frame = 4;
+  still.camera = o.camera;
+  write_glb(p, s.library, s.source, still, s.colour);
+  tinygltf::Model one = load(p);
+  ASSERT_EQ(one.cameras.size(), 1u);
+  EXPECT_TRUE(one.animations.empty());
+  still.camera = nullptr;
+  write_glb(p, s.library, s.source, still, s.colour);
+  EXPECT_TRUE(load(p).cameras.empty());
+  fs::remove(p);
+}
+
 TEST(Gltf, AnimatedFormFollowsInstancesThatComeAndGo) {
   // A microtubule grows for 3 frames, then shrinks: dimers appear, then go.
   auto c = scene_case("[scene]\nfps = 4\nduration_s = 2.0\n[microtubules]\ncount = 1\nlayout = \"line\"\n"

@@ -59,20 +59,22 @@ void add_export_command(CLI::App& app, GlobalOptions& global) {
   };
   auto opts = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand(
-      "export", "Write the instances of one frame of a scene: every molecule's transform, phase and nucleotide.\n"
-                "CSV columns: mt,pf,row,subunit,x_nm,y_nm,z_nm,qw,qx,qy,qz,phase,nucleotide (-1 = not applicable).\n"
-                "pdb / cif: one pseudo-atom (CA) per monomer for PyMOL or ChimeraX, in Angstrom: chain = protofilament,\n"
-                "residue = 2 row + 1 (alpha) or 2 row + 2 (beta), B-factor = nucleotide (0 GDP, 1 GTP); PDB uses\n"
-                "hybrid-36 beyond 99999 atoms / 9999 residues, mmCIF has no limits. With --atoms: every atom of the\n"
-                "[molecule] structure per monomer, one chain each (PDB: at most 99,999 atoms and 62 chains; select\n"
-                "with --microtubule, --protofilaments, --rows, --select).\n"
-                "glb: glTF 2.0 binary, one mesh per molecule template (at --lod) and colour; one static frame as\n"
-                "EXT_mesh_gpu_instancing nodes, or with --animated --frames A:B one node per instance seen in any frame\n"
-                "with a keyframe per frame, at scale 0 in frames without it (1 unit = 1 nm, +y up). The size is estimated first; too large a scene for a form is an\n"
-                "error that says which form fits.\n"
-                "Example: tubule export scenes/sphere-pillar.toml --frame 30 --format csv -o x.csv\n"
-                "         tubule export scenes/fig14-dna.toml --format glb --animated --frames 0:119 -o dna.glb\n"
-                "         tubule export scenes/fig03d-tube.toml --format pdb --atoms --rows 0:0 -o ring.pdb");
+      "export",
+      "Write the instances of one frame of a scene: every molecule's transform, phase and nucleotide.\n"
+      "CSV columns: mt,pf,row,subunit,x_nm,y_nm,z_nm,qw,qx,qy,qz,phase,nucleotide (-1 = not applicable).\n"
+      "pdb / cif: one pseudo-atom (CA) per monomer for PyMOL or ChimeraX, in Angstrom: chain = protofilament,\n"
+      "residue = 2 row + 1 (alpha) or 2 row + 2 (beta), B-factor = nucleotide (0 GDP, 1 GTP); PDB uses\n"
+      "hybrid-36 beyond 99999 atoms / 9999 residues, mmCIF has no limits. With --atoms: every atom of the\n"
+      "[molecule] structure per monomer, one chain each (PDB: at most 99,999 atoms and 62 chains; select\n"
+      "with --microtubule, --protofilaments, --rows, --select).\n"
+      "glb: glTF 2.0 binary, one mesh per molecule template (at --lod) and colour; one static frame as\n"
+      "EXT_mesh_gpu_instancing nodes, or with --animated --frames A:B one node per instance seen in any frame\n"
+      "with a keyframe per frame, at scale 0 in frames without it (1 unit = 1 nm, +y up), and the scene's camera\n"
+      "(keyed per frame with --animated). The size is estimated first; too large a scene for a form is an\n"
+      "error that says which form fits.\n"
+      "Example: tubule export scenes/sphere-pillar.toml --frame 30 --format csv -o x.csv\n"
+      "         tubule export scenes/fig14-dna.toml --format glb --animated --frames 0:119 -o dna.glb\n"
+      "         tubule export scenes/fig03d-tube.toml --format pdb --atoms --rows 0:0 -o ring.pdb");
   cmd->add_option("scene", opts->scene, "scene file (TOML)")->required()->check(CLI::ExistingFile);
   auto* frame = cmd->add_option("--frame", opts->frame, "frame index, from 0 at the scene's fps (default 0)");
   cmd->add_option("--time", opts->time, "scene time in seconds, instead of --frame")->excludes(frame);

@@ -34,6 +34,16 @@ void export_glb(const Scene& scene, const GlbRequest& r, const GlobalOptions& gl
     if (c && f.subunit[k] == Subunit::None) return *c;
     return molecule_colour(f.subunit[k], f.nucleotide[k]);
   };
+  // The scene's camera, as `tubule render` sees it (its path, or the framing; a followed end included), so
+  // that Blender renders the animation from the same view.
+  float pad = 0.0f;
+  for (const auto& t : library.templates) pad = std::max(pad, t.bounding_radius_nm);
+  const Bounds bounds = scene.camera.key.empty() ? animation_bounds(model, pad) : Bounds{};
+  o.camera = [&](std::int64_t frame) {
+    const Camera c = scene_camera_at(model, scene, scene.frame_time(frame), bounds);
+    return GltfCameraPose{c.position, c.forward, c.up, c.fov_y_rad};
+  };
+  o.aspect_ratio = static_cast<double>(scene.render.width) / static_cast<double>(scene.render.height);
   GltfEstimate e = estimate_glb(library, source, o, colour);
   if (!global.quiet) fmt::print(stderr, "glb: {}\n", e.summary());
   write_glb(r.output, library, source, o, colour);

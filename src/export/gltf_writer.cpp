@@ -194,7 +194,7 @@ class GlbBuilder {
                                      component, count, type, extra));
     return accessors_.size() - 1;
   }
-  std::vector<std::string> meshes, materials, nodes, scene_nodes, samplers, channels;
+  std::vector<std::string> meshes, materials, nodes, scene_nodes, samplers, channels, cameras;
   std::vector<std::string> extensions_used;
 
   std::string json(const std::string& extras) const {
@@ -205,6 +205,7 @@ class GlbBuilder {
     fmt::format_to(out, R"(,"scene":0,"scenes":[{{"name":"tubule","nodes":[{}]}}])", fmt::join(scene_nodes, ","));
     fmt::format_to(out, R"(,"nodes":[{}],"meshes":[{}],"materials":[{}])", fmt::join(nodes, ","), fmt::join(meshes, ","),
                    fmt::join(materials, ","));
+    if (!cameras.empty()) fmt::format_to(out, R"(,"cameras":[{}])", fmt::join(cameras, ","));
     if (!channels.empty())
       fmt::format_to(out, R"(,"animations":[{{"name":"tubule","samplers":[{}],"channels":[{}]}}])", fmt::join(samplers, ","),
                      fmt::join(channels, ","));
@@ -239,6 +240,55 @@ class GlbBuilder {
 };
 
 constexpr int kFloat = 5126, kUint32 = 5125;
+
+// A glTF camera looks down its local -z with +y up: its node's rotation takes local x, y, z to the
+// camera's right, up and backward, in glTF's axes. x, y, z, w.
+std::array<float, 4> camera_rotation(const GltfCameraPose& c) {
+  const Vec3 back = -to_gltf(glm::normalize(c.forward));
+  const Vec3 right = glm::normalize(glm::cross(to_gltf(c.up), back));
+  const Vec3 up = glm::cross(back, right);
+  const Quat q = glm::normalize(glm::quat_cast(glm::mat3(right, up, back)));
+  return {q.x, q.y, q.z, q.w};
+}
+
+// The scene's camera (GltfOptions::camera): a perspective camera on a node placed at the first frame,
+// and, given the animation's key times (`time_acc`, an accessor of `frames` times), keyed at each.
+void add_camera(GlbBuilder& g, const GltfOptions& o, std::size_t frames, std::size_t time_acc, bool animated) {
+  const GltfCameraPose first = o.camera(o.first_frame);
+  // znear 0.1 nm: rays start at the camera in tubule; glTF needs a positive near plane. No zfar: infinite.
+  g.cameras.push_back(fmt::format(
+      R"({{"name":"tubule camera","type":"perspective","perspective":{{"yfov":{},"aspectRatio":{},"znear":0.1}}}})",
+      first.yfov_rad, o.aspect_ratio));
+  const Vec3 p0 = to_gltf(first.position);
+  const auto r0 = camera_rotation(first);
+  const std::size_t node = g.nodes.size();
+  g.scene_nodes.push_back(std::to_string(node));
+  g.nodes.push_back(
+      fmt::format(R"({{"name":"tubule camera","camera":{},"translation":[{},{},{}],"rotation":[{},{},{},{}]}})",
+                  g.cameras.size() - 1, p0.x, p0.y, p0.z, r0[0], r0[1], r0[2], r0[3]));
+  if (!animated) return;
+  std::vector<float> tr, rot;
+  tr.reserve(frames * 3);
+  rot.reserve(frames * 4);
+  for (std::size_t fi = 0; fi < frames; ++fi) {
+    const GltfCameraPose c = o.camera(o.first_frame + static_cast<std::int64_t>(fi));
+    const Vec3 p = to_gltf(c.position);
+    auto r = camera_rotation(c);
+    if (fi > 0 && rot[rot.size() - 4] * r[0] + rot[rot.size() - 3] * r[1] + rot[rot.size() - 2] * r[2] +
+                          rot[rot.size() - 1] * r[3] <
+                      0.0f)
+      for (float& x : r) x = -x;  // the short way between keys
+    tr.insert(tr.end(), {p.x, p.y, p.z});
+    rot.insert(rot.end(), r.begin(), r.end());
+  }
+  const std::size_t ta = g.accessor(g.view(tr.data(), tr.size() * 4), kFloat, frames, "VEC3");
+  const std::size_t ra = g.accessor(g.view(rot.data(), rot.size() * 4), kFloat, frames, "VEC4");
+  const std::size_t s = g.samplers.size();
+  g.samplers.push_back(fmt::format(R"({{"input":{},"output":{},"interpolation":"LINEAR"}})", time_acc, ta));
+  g.samplers.push_back(fmt::format(R"({{"input":{},"output":{},"interpolation":"LINEAR"}})", time_acc, ra));
+  g.channels.push_back(fmt::format(R"({{"sampler":{},"target":{{"node":{},"path":"translation"}}}})", s, node));
+  g.channels.push_back(fmt::format(R"({{"sampler":{},"target":{{"node":{},"path":"rotation"}}}})", s + 1, node));
+}
 constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
 
 void add_mesh(GlbBuilder& g, const MoleculeTemplate& t, Lod lod, std::size_t material, const std::string& name) {
@@ -310,6 +360,7 @@ GltfEstimate estimate_for(const MoleculeLibrary& library, const Frame& nodes, st
     // a node that comes and goes has a third channel, of scale.
     bytes += e.nodes * (28ull * e.frames + 560ull) + varying * (12ull * e.frames + 250ull) + 4ull * e.frames;
   }
+  if (o.camera) bytes += 600 + (o.form == GltfForm::Animated ? 28ull * e.frames + 300 : 0);
   e.bytes = bytes;
   return e;
 }
@@ -398,6 +449,7 @@ void write_glb(const std::filesystem::path& path, const MoleculeLibrary& library
           R"({{"name":"{} x{}","mesh":{},"extensions":{{"EXT_mesh_gpu_instancing":{{"attributes":{{"TRANSLATION":{},"ROTATION":{}}}}}}}}})",
           json_escape(library.templates[p.meshes[m].template_id].name), members.size(), m, ta, ra));
     }
+    if (o.camera) add_camera(g, o, frames, 0, false);
   } else {
     const std::size_t n = first.size();
     std::vector<float> tr(n * frames * 3), rot(n * frames * 4);  // node-major: all frames of node 0 first
@@ -481,6 +533,7 @@ void write_glb(const std::filesystem::path& path, const MoleculeLibrary& library
         g.channels.push_back(fmt::format(R"({{"sampler":{},"target":{{"node":{},"path":"scale"}}}})", s + 2, node));
       }
     }
+    if (o.camera) add_camera(g, o, frames, time_acc, true);
   }
   std::string extras = fmt::format(R"J({{"unit":"nm","up":"+y, scene +z","instances":{},"nodes":{},"frames":{},"fps":{},"first_frame":{},"lod":"{}"}})J",
                                    e.instances, e.nodes, e.frames, o.fps, o.first_frame, lod_name(o.lod));

@@ -18,6 +18,10 @@
 //              a microtubule grows and shrinks, their order for the others. A node absent from a frame
 //              has a STEP scale key of 0 there (and holds its nearest pose), 1 where present. Colour
 //              and template are those of the frame where the instance first appears.
+// Camera: with GltfOptions::camera, the scene's camera as a glTF perspective camera (its vertical field
+// of view and the image's aspect ratio from the first frame; core glTF cannot animate them), on a node
+// placed at the first frame or, animated, keyed per frame like the instances: Blender then renders the
+// animation from tubule's camera path (a followed microtubule end included).
 // Units and axes: 1 glTF unit = 1 nm (asset.extras.unit = "nm"; glTF's nominal unit is the metre, which
 // would make a molecule 1e-9 units wide), and the scene's +z up becomes glTF's +y up:
 // (x, y, z) -> (x, z, -y), so the scene stands upright in Blender and web viewers.
@@ -35,6 +39,13 @@ namespace tubule {
 
 enum class GltfForm { Instanced, Animated };
 
+// The scene's camera at a frame: position (nm), unit forward and up (scene axes), vertical field of view.
+struct GltfCameraPose {
+  Vec3 position{0.0f}, forward{0.0f, 1.0f, 0.0f}, up{0.0f, 0.0f, 1.0f};
+  float yfov_rad = 0.7f;
+};
+using CameraSource = std::function<GltfCameraPose(std::int64_t frame)>;
+
 struct GltfOptions {
   GltfForm form = GltfForm::Instanced;
   Lod lod = Lod::Residues;
@@ -45,6 +56,8 @@ struct GltfOptions {
   // and a GLB's length field is 32 bits.
   std::size_t max_animated_nodes = 50000;
   std::uint64_t max_bytes = 2000000000ull;
+  CameraSource camera;               // empty: no camera in the file
+  double aspect_ratio = 16.0 / 9.0;  // of the camera's image (the scene's render.width / height)
 };
 
 // Colour (linear RGB) of instance k of a frame.

@@ -1,6 +1,6 @@
 #!/bin/sh
 # CTest: Blender (Debian's, headless) imports tubule's glTF exports with the expected number of objects
-# and animation keyframes. Exit 77 (skipped) when Blender is not installed. Every wait is bounded.
+# and animation keyframes, and the scene's camera (keyed per frame in the animated form). Exit 77 (skipped) when Blender is not installed. Every wait is bounded.
 # Usage: blender_glb.sh TUBULE_BINARY SOURCE_DIR
 set -eu
 tubule=$1
@@ -34,8 +34,8 @@ fail=0
 a=$(run_blender "$work/animated.glb")
 echo "animated: $a"
 case "$a" in
-  "TUBULE objects=18 keyframes=[9] "*" visible=18") ;;
-  *) echo "FAIL: expected 18 objects with 9 keyframes each"; fail=1 ;;
+  "TUBULE objects=18 keyframes=[9] cameras=1 camera_keys=9 "*" visible=18") ;;
+  *) echo "FAIL: expected 18 objects with 9 keyframes each, and the scene's camera keyed at each"; fail=1 ;;
 esac
 i=$(run_blender "$work/instanced.glb")
 echo "instanced: $i"

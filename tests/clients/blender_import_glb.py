@@ -1,7 +1,9 @@
 # Run inside Blender (blender -b --factory-startup --python-exit-code 1 --python THIS -- FILE.glb):
 # imports a tubule .glb with Blender's own glTF importer and prints what Blender made of it:
-#   TUBULE objects=<mesh objects> keyframes=<sorted distinct keyframe counts per F-curve> frame_range=<a>:<b>
-#   visible=<per keyframe: objects without a scale curve plus those whose scale key there is not 0>
+#   TUBULE objects=<mesh objects> keyframes=<sorted distinct keyframe counts per F-curve>
+#   cameras=<camera objects> camera_keys=<keyframes of the first camera's location, 0 if still>
+#   frame_range=<a>:<b> visible=<per keyframe: objects without a scale curve plus those whose scale key
+#   there is not 0>
 import sys
 
 import bpy
@@ -42,5 +44,10 @@ for o in meshes:
     for i, v in enumerate(keys):
         visible[i] += 1 if v > 0.0 else 0
 visible = [always + v for v in visible] if visible is not None else [always]
-print("TUBULE objects=%d keyframes=%s frame_range=%s:%s visible=%s" % (len(meshes), sorted(counts), lo, hi,
-                                                                      ",".join(map(str, visible))))
+cameras = [o for o in bpy.data.objects if o.type == "CAMERA"]
+camera_keys = 0
+if cameras and cameras[0].animation_data and cameras[0].animation_data.action:
+    camera_keys = max((len(fc.keyframe_points) for fc in cameras[0].animation_data.action.fcurves
+                       if fc.data_path == "location"), default=0)
+print("TUBULE objects=%d keyframes=%s cameras=%d camera_keys=%d frame_range=%s:%s visible=%s"
+      % (len(meshes), sorted(counts), len(cameras), camera_keys, lo, hi, ",".join(map(str, visible))))
