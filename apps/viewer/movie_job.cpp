@@ -1,6 +1,7 @@
 #include "viewer/movie_job.h"
 
 #include "model/model.h"
+#include "render/image.h"
 #include "render/library.h"
 #include "render/renderer.h"
 #include "render/video.h"
@@ -71,10 +72,12 @@ void MovieJob::run(Scene scene, std::filesystem::path output) {
       eo.defer_assembled = true;  // the renderer writes only what it draws closely
       evaluate(model, t, frame, eo);
       RgbImage img = renderer.render(frame, scene_camera_at(model, scene, t, bounds), s);
+      const bool blank = is_uniform(img);
       if (writer) writer->add(img);
       else write_png(output / fmt::format("frame_{:05}.png", k), img);
       std::lock_guard lk(mutex_);
       progress_.done = k + 1;
+      progress_.blank += blank ? 1 : 0;
       progress_.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
     if (writer && !cancel_) writer->finish();  // a cancelled video is abandoned by the destructor

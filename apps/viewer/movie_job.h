@@ -18,6 +18,7 @@ namespace tubule::viewer {
 
 struct MovieProgress {
   std::int64_t done = 0, total = 0;
+  std::int64_t blank = 0;  // frames that show nothing but the background (as `tubule render` warns)
   bool running = false, finished = false, cancelled = false;
   std::string error;
   std::string output;

@@ -449,6 +449,11 @@ void draw_files_panel(App& app) {
     ImGui::ProgressBar(f, ImVec2(-1, 0), fmt::format("{}/{} frames, {:.0f} s", mp.done, mp.total, mp.elapsed_s).c_str());
     if (mp.finished) ImGui::Text("written %s", mp.output.c_str());
     if (mp.cancelled) ImGui::Text("cancelled");
+    if (mp.blank > 0)
+      ImGui::TextWrapped(
+          "%lld of these frames show nothing but the background: the camera sees none of the scene "
+          "there, or the exposure or the fog hides it",
+          static_cast<long long>(mp.blank));
     if (!mp.error.empty()) ImGui::TextWrapped("movie failed: %s", mp.error.c_str());
   }
 }

@@ -5,6 +5,7 @@
 #include "core/error.h"
 #include "scene/scene_io.h"
 #include "viewer/dynamics_edit.h"
+#include "viewer/movie_job.h"
 #include "viewer/orbit_camera.h"
 #include "viewer/param_keys.h"
 #include "viewer/param_panel.h"
@@ -17,6 +18,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <thread>
 
 namespace tubule::viewer {
@@ -437,6 +439,34 @@ TEST(RenderWorker, PicksAMicrotubuleDrawnAsATube) {
   EXPECT_LT(hit->pf, 13);
   EXPECT_GE(hit->row, 0);
   EXPECT_NEAR(hit->distance_nm, 3000.0f, 100.0f);
+}
+
+TEST(MovieJob, CountsTheFramesThatShowNothingButTheBackground) {
+  // The viewer's movie job, as `tubule render` does: sphere-pillar at 32x18, 1 spp, its first 3 frames,
+  // framed (nothing blank) and from a camera that looks away (every frame blank).
+  auto frames_blank = [](const std::string& extra) {
+    std::ifstream in(std::string(TUBULE_SOURCE_DIR) + "/scenes/sphere-pillar.toml");
+    std::stringstream text;
+    text << in.rdbuf() << "\n" << extra;
+    Scene scene = read_scene_string(text.str(), "movie.toml").scene;
+    scene.render.width = 32;
+    scene.render.height = 18;
+    scene.render.spp = 1;
+    scene.scene.duration_s = 2.0 / scene.scene.fps;  // frames 0, 1, 2
+    const auto dir = std::filesystem::temp_directory_path() / "tubule_movie_blank";
+    std::filesystem::remove_all(dir);
+    MovieJob job;
+    job.start(scene, dir);
+    for (int i = 0; i < 600 && !job.progress().finished && job.progress().error.empty(); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const MovieProgress p = job.progress();
+    EXPECT_TRUE(p.finished) << p.error;
+    EXPECT_EQ(p.done, 3);
+    std::filesystem::remove_all(dir);
+    return p.blank;
+  };
+  EXPECT_EQ(frames_blank(""), 0);
+  EXPECT_EQ(frames_blank("[[camera.key]]\nposition_y_nm = 5000.0\ntarget_y_nm = 10000.0\n"), 3);
 }
 
 }  // namespace
