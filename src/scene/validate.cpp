@@ -156,15 +156,26 @@ static void validate_microtubules(const Scene& scene, const SceneLocations& wher
     max_length_um = scene.fibers->max_length_um;
     max_length_key = "fibers.max_length_um";
   }
-  // The lattices' monomers at about 16 bytes each to render, the deferred rows included (9 measured at
-  // 1,500 x 30 um, 16 through the final frame from inside cell-300; 99,999 x 30 um ran 70 s before the
-  // system killed it at 24 GiB).
-  const double monomers = static_cast<double>(m.count) * max_length_um * 1000.0 / m.lattice.dimer_length_nm *
-                          static_cast<double>(m.lattice.protofilaments) * 2.0;
+  // The lattices' monomers to render. Assembled rows whose rest transforms are computed when needed (a
+  // straight fiber, no lattice noise: cap.h RestTransforms) cost about 16 bytes a monomer (9 measured at
+  // 1,500 x 30 um, 16 through the final frame from inside cell-300); kept rest transforms and monomers
+  // written every frame (the cap and the free cloud) about 128 (90-110 measured at 2,000-30,000 x 0.6
+  // um); and each microtubule about 48 KB besides. 99,999 x 30 um ran 70 s before the system killed it
+  // at 24 GiB, as did 100,000 x 0.6 um.
+  const LatticeSpec& l = m.lattice;
+  const double per_um = 1000.0 / l.dimer_length_nm * static_cast<double>(l.protofilaments) * 2.0;
+  const double monomers = static_cast<double>(m.count) * max_length_um * per_um;
+  const bool computed =
+      m.layout != MicrotubuleLayout::Network && !(l.noise_amplitude_nm > 0.0 && l.noise_frequency_per_um > 0.0);
+  const double written_per_mt =
+      std::min(max_length_um, (m.cap.cap_length_nm.max_value() + m.cap.free_cloud_length_nm.max_value()) / 1000.0) *
+      per_um;
+  const double bytes =
+      monomers * (computed ? 16.0 : 128.0) + static_cast<double>(m.count) * (written_per_mt * 128.0 + 48.0 * 1024.0);
   check_fits_memory(where, errors, "microtubules.count", std::to_string(m.count),
                     fmt::format("microtubules up to {} um long hold up to {:.2g} tubulin monomers to render",
                                 max_length_um, monomers),
-                    16.0 * monomers, fmt::format("'microtubules.count' or '{}'", max_length_key));
+                    bytes, fmt::format("'microtubules.count' or '{}'", max_length_key));
   // Stochastic histories keep every event from -warmup_s to the end: about 0.5 bytes per microtubule per
   // simulated second at the default rates (measured: 10,000 x 1.09e6 s, 5.2 GiB, 25 s), counted as 1.
   if (m.dynamics.source == LengthSource::Stochastic) {
