@@ -247,8 +247,7 @@ void RenderWorker::run() {
           s.frame_s = seconds_since(t0);
         }
         s.instances = st.frame.size();
-        s.scene_camera = scene_camera_at(st.model, scene, req->t, st.bounds);
-        s.follow_offset = camera_follow_offset(st.model, scene.camera, req->t);
+        s.scene_camera = scene_camera_at(st.model, scene, req->t, st.bounds, &s.follow_offset);
         CameraParams framing = scene.camera;
         framing.key.clear();
         s.framing_camera = camera_at(framing, req->t, st.bounds, scene.render.depth_of_field);

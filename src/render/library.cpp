@@ -50,9 +50,11 @@ Bounds animation_bounds(const Model& model, float pad_nm, const Selection& show)
   return b;
 }
 
-Camera scene_camera_at(const Model& model, const Scene& scene, double t, const Bounds& bounds) {
+Camera scene_camera_at(const Model& model, const Scene& scene, double t, const Bounds& bounds, Vec3* follow_offset) {
   Camera c = camera_at(scene.camera, t, bounds, scene.render.depth_of_field);
-  c.position += camera_follow_offset(model, scene.camera, t);  // a translation: direction, focus and lens stay
+  const Vec3 offset = camera_follow_offset(model, scene.camera, t);
+  c.position += offset;  // a translation: direction, focus and lens stay
+  if (follow_offset) *follow_offset = offset;
   return c;
 }
 

@@ -25,7 +25,8 @@ Bounds animation_bounds(const Model& model, float pad_nm, const Selection& show 
 
 // The camera of `scene` (the model's, or an edit of its [camera] and [render]) at time t: camera_at its
 // [camera] (framing `bounds` when it has no keys), moved with the microtubule end it follows
-// (camera_follow_offset). Bookmarks stay where they are.
-Camera scene_camera_at(const Model& model, const Scene& scene, double t, const Bounds& bounds);
+// (camera_follow_offset, also given in *follow_offset when asked for). Bookmarks stay where they are.
+Camera scene_camera_at(const Model& model, const Scene& scene, double t, const Bounds& bounds,
+                       Vec3* follow_offset = nullptr);
 
 }  // namespace tubule
