@@ -7,7 +7,6 @@
 #include "scene/validate_fiber.h"
 #include "scene/validate_memory.h"
 
-#include <unistd.h>
 #include <array>
 #include <cmath>
 
@@ -20,7 +19,7 @@ void validate_dna(const Scene& scene, const SceneLocations& where, std::vector<D
   auto warn = [&](const std::string& path, std::string msg) { warnings.push_back({where.at(path), std::move(msg)}); };
   const DnaParams& d = *scene.dna;
   // Six instances per base pair (bases, sugars, phosphates), about 1.7 KB each pair to render (measured
-  // at 10^6 pairs: 1.7 GiB, 6 s a frame).
+  // at 10^6 pairs: 1.7 GiB, 6 s a frame), counted as 2 KB.
   check_fits_memory(where, errors, "dna.base_pairs", std::to_string(d.base_pairs),
                     fmt::format("{:.2g} base pairs to render", static_cast<double>(d.base_pairs)),
                     2048.0 * static_cast<double>(d.base_pairs), "'dna.base_pairs'");
@@ -285,7 +284,7 @@ void validate_scene(const Scene& scene, const SceneLocations& where, std::vector
   if (scene.dna) validate_dna(scene, where, errors, warnings);
   if (!scene.assembly) return;
   const AssemblyParams& a = *scene.assembly;
-  // About 300 bytes a molecule to render (measured at 10^7 molecules: 3 GiB, 12 s a frame).
+  // About 300 bytes a molecule to render (measured at 10^7 molecules: 3 GiB, 12 s a frame), counted as 400.
   check_fits_memory(where, errors, "assembly.count", std::to_string(a.count),
                     fmt::format("{:.2g} molecules to render", static_cast<double>(a.count)),
                     400.0 * static_cast<double>(a.count), "'assembly.count'");
