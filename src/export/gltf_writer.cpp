@@ -240,6 +240,14 @@ class GlbBuilder {
 };
 
 constexpr int kFloat = 5126, kUint32 = 5125;
+constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
+
+// Keeps consecutive rotation keys (x, y, z, w) in the same hemisphere, so LINEAR interpolation takes the
+// short way between them.
+void same_hemisphere(const float* previous, float* r) {
+  if (previous[0] * r[0] + previous[1] * r[1] + previous[2] * r[2] + previous[3] * r[3] < 0.0f)
+    for (int c = 0; c < 4; ++c) r[c] = -r[c];
+}
 
 // A glTF camera looks down its local -z with +y up: its node's rotation takes local x, y, z to the
 // camera's right, up and backward, in glTF's axes. x, y, z, w.
@@ -274,10 +282,7 @@ void add_camera(GlbBuilder& g, const GltfOptions& o, std::size_t frames, std::si
     const GltfCameraPose c = o.camera(o.first_frame + static_cast<std::int64_t>(fi));
     const Vec3 p = to_gltf(c.position);
     auto r = camera_rotation(c);
-    if (fi > 0 && rot[rot.size() - 4] * r[0] + rot[rot.size() - 3] * r[1] + rot[rot.size() - 2] * r[2] +
-                          rot[rot.size() - 1] * r[3] <
-                      0.0f)
-      for (float& x : r) x = -x;  // the short way between keys
+    if (fi > 0) same_hemisphere(&rot[rot.size() - 4], r.data());
     tr.insert(tr.end(), {p.x, p.y, p.z});
     rot.insert(rot.end(), r.begin(), r.end());
   }
@@ -289,7 +294,6 @@ void add_camera(GlbBuilder& g, const GltfOptions& o, std::size_t frames, std::si
   g.channels.push_back(fmt::format(R"({{"sampler":{},"target":{{"node":{},"path":"translation"}}}})", s, node));
   g.channels.push_back(fmt::format(R"({{"sampler":{},"target":{{"node":{},"path":"rotation"}}}})", s + 1, node));
 }
-constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
 
 void add_mesh(GlbBuilder& g, const MoleculeTemplate& t, Lod lod, std::size_t material, const std::string& name) {
   const auto& spheres = t.at(lod);
@@ -485,13 +489,7 @@ void write_glb(const std::filesystem::path& path, const MoleculeLibrary& library
           std::memcpy(&tr[(base + fi) * 3], &tr[(base + known) * 3], 12);
           std::memcpy(&rot[(base + fi) * 4], &rot[(base + known) * 4], 16);
         }
-        // Keep consecutive keys in the same hemisphere so LINEAR interpolation takes the short way.
-        if (fi > 0) {
-          const float* prev = &rot[(base + fi - 1) * 4];
-          float* r = &rot[(base + fi) * 4];
-          if (prev[0] * r[0] + prev[1] * r[1] + prev[2] * r[2] + prev[3] * r[3] < 0.0f)
-            for (int c = 0; c < 4; ++c) r[c] = -r[c];
-        }
+        if (fi > 0) same_hemisphere(&rot[(base + fi - 1) * 4], &rot[(base + fi) * 4]);
       }
       if (u.frames_present[k] < frames) {
         varying_index[k] = scale.size() / (3 * frames);
