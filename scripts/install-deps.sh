@@ -8,12 +8,13 @@ packages=(
   cmake g++ ninja-build pkg-config ccache git
   # core libraries
   libglm-dev libtomlplusplus-dev libcli11-dev libfmt-dev libspdlog-dev libtbb-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks; clang with its libFuzzer runtime for the fuzz targets (make fuzz)
+  libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-dev
   # renderer, structures, images
   libembree-dev gemmi-dev tao-pegtl-dev zlib1g-dev libstb-dev libpng-dev libtiff-dev ffmpeg
   # viewer and its tests under a virtual display
-  libglfw3-dev libimgui-dev libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
+  # (libopengl-dev is libOpenGL.so, which CMake's OpenGL::OpenGL target needs: GLVND's OpenGL without GLX)
+  libglfw3-dev libimgui-dev libepoxy-dev libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
   xvfb xauth xdotool x11-apps imagemagick
   # exports, and the real clients that read them in the tests (Blender imports the .glb, PyMOL the PDB/mmCIF)
   libtinygltf-dev blender pymol
