@@ -1,13 +1,16 @@
 # tubule: the two commands of the README are `make demo` and `make test`; each installs what it needs.
 BUILD ?= build
 BUILD_ASAN ?= build-asan
+BUILD_FUZZ ?= build-fuzz
+FUZZ_SECONDS ?= 120
+FUZZ_SMOKE_SECONDS ?= 20
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 ifeq ($(CI),true)
   CMAKE_FLAGS += -DTUBULE_WERROR=ON
 endif
 
-.PHONY: all deps configure build test test-asan demo gallery bench clean
+.PHONY: all deps configure build test test-asan demo gallery bench clean fuzz-build fuzz fuzz-smoke
 
 all: build
 
@@ -45,5 +48,19 @@ bench: build
 	$(BUILD)/bench/tubule_bench --benchmark_counters_tabular=true
 	cd $(BUILD)/bench && ./tubule_render_bench --final
 
+# libFuzzer targets (clang, ASan + UBSan; fuzz/README.md): replay fuzz/regressions, then fuzz each of the
+# four readers for FUZZ_SECONDS (fuzz-smoke: FUZZ_SMOKE_SECONDS, for CI); fails on any finding.
+$(BUILD_FUZZ)/build.ninja: | deps
+	CC=clang CXX=clang++ cmake -S . -B $(BUILD_FUZZ) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTUBULE_FUZZ=ON -DTUBULE_BUILD_TESTS=OFF -DTUBULE_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+
+fuzz-build: deps $(BUILD_FUZZ)/build.ninja
+	cmake --build $(BUILD_FUZZ) -j $(JOBS) --target fuzz_all
+
+fuzz: fuzz-build
+	BUILD_FUZZ=$(BUILD_FUZZ) fuzz/run.sh $(FUZZ_SECONDS)
+
+fuzz-smoke: fuzz-build
+	BUILD_FUZZ=$(BUILD_FUZZ) fuzz/run.sh $(FUZZ_SMOKE_SECONDS)
+
 clean:
-	rm -rf $(BUILD) $(BUILD_ASAN) out
+	rm -rf $(BUILD) $(BUILD_ASAN) $(BUILD_FUZZ) out

@@ -1,0 +1,72 @@
+#include "fuzz_common.h"
+
+#include <unistd.h>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <system_error>
+
+namespace tubule::fuzz {
+namespace {
+
+std::filesystem::path scratch_dir() {
+  std::error_code ec;
+  std::filesystem::path base = "/dev/shm";
+  if (!std::filesystem::is_directory(base, ec)) {
+    const char* tmp = std::getenv("TMPDIR");
+    base = tmp && *tmp ? tmp : "/tmp";
+  }
+  return base / ("tubule-fuzz-" + std::to_string(::getpid()));
+}
+
+struct Scratch {
+  std::filesystem::path dir = scratch_dir();
+  std::map<std::string, std::filesystem::path> files;
+  Scratch() {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) fail("cannot create the scratch directory " + dir.string() + ": " + ec.message());
+  }
+  ~Scratch() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+  }
+};
+
+Scratch& scratch() {
+  static Scratch s;
+  return s;
+}
+
+}  // namespace
+
+std::filesystem::path write_scratch(const std::uint8_t* data, std::size_t size, const std::string& suffix) {
+  Scratch& s = scratch();
+  auto [it, inserted] = s.files.try_emplace(suffix, s.dir / ("input" + suffix));
+  const std::filesystem::path& path = it->second;
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) fail("cannot open the scratch file " + path.string());
+  if (size > 0 && std::fwrite(data, 1, size, f) != size) fail("cannot write the scratch file " + path.string());
+  if (std::fclose(f) != 0) fail("cannot close the scratch file " + path.string());
+  return path;
+}
+
+bool verbose() {
+  static const bool on = [] {
+    const char* v = std::getenv("TUBULE_FUZZ_VERBOSE");
+    return v && *v;
+  }();
+  return on;
+}
+
+void note_refused(const std::exception& e) {
+  if (verbose()) std::fprintf(stderr, "refused (InputError): %s\n", e.what());
+}
+
+void fail(const std::string& message) {
+  std::fprintf(stderr, "\n==fuzz finding== %s\n", message.c_str());
+  std::fflush(stderr);
+  std::abort();
+}
+
+}  // namespace tubule::fuzz
