@@ -20,7 +20,8 @@ add_executable(tubule_tests
   dna_test.cpp
   gltf_writer_test.cpp
   render_farm_test.cpp
-  microtubule_layout_test.cpp)
+  microtubule_layout_test.cpp
+  bad_input_test.cpp)
 target_link_libraries(tubule_tests PRIVATE tubule::export tubule::model tubule::dynamics tubule::cap tubule::lattice tubule::molecule tubule::render GTest::gtest GTest::gtest_main TinyGLTF::TinyGLTF
   TIFF::TIFF)  # FiberMask: writes TIFFs laid out as other software does
 tubule_set_options(tubule_tests)

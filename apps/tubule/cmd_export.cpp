@@ -1,11 +1,12 @@
+#include "cli_values.h"
 #include "commands.h"
 #include "export/instance_csv.h"
 #include "export/structure_writer.h"
 #include "export_glb.h"
 #include "export_select.h"
-#include "frame_range.h"
 #include "model/model.h"
 #include "render/library.h"
+#include "scene/validate_memory.h"
 #include "scene_loading.h"
 
 #include <fmt/format.h>
@@ -77,7 +78,9 @@ void add_export_command(CLI::App& app, GlobalOptions& global) {
       "         tubule export scenes/fig03d-tube.toml --format pdb --atoms --rows 0:0 -o ring.pdb");
   cmd->add_option("scene", opts->scene, "scene file (TOML)")->required()->check(CLI::ExistingFile);
   auto* frame = cmd->add_option("--frame", opts->frame, "frame index, from 0 at the scene's fps (default 0)");
-  cmd->add_option("--time", opts->time, "scene time in seconds, instead of --frame")->excludes(frame);
+  cmd->add_option("--time", opts->time, "scene time in seconds, instead of --frame")
+      ->check(finite_range(0.0, 1e9))
+      ->excludes(frame);
   cmd->add_option("--format", opts->format, "output format")->check(CLI::IsMember({"csv", "pdb", "cif", "glb"}));
   cmd->add_option("-o,--output", opts->output, "output file, written atomically ('-' = standard output)");
   cmd->add_option("--frames", opts->frames, "FIRST:LAST frames, inclusive: one model each (pdb, cif) or one keyframe each (glb --animated)")->excludes(frame);
@@ -95,6 +98,7 @@ void add_export_command(CLI::App& app, GlobalOptions& global) {
   cmd->add_option("--select", opts->select, "csv, pdb, cif: only instances matching these words (as render.highlight: "
                                             "alpha, beta, gtp, gdp, free, cap, assembled, seam, pf N, mt N, row N)");
   cmd->callback([opts, &global] {
+    check_output_file(opts->output, "-o");
     Scene scene = load_scene(opts->scene, global);
     if (opts->format == "glb") {
       GlbRequest g;
@@ -137,7 +141,16 @@ void add_export_command(CLI::App& app, GlobalOptions& global) {
         throw InputError({}, "--frames writes several frames: one model each with --format pdb or cif (or glb); a CSV "
                              "holds one frame (--frame N), one file per frame");
       auto [first, last] = parse_frame_range(opts->frames, scene.frame_count());
-      for (std::int64_t k = first; k <= last; ++k) frames.push_back(evaluate(model, scene.frame_time(k)));
+      // Every frame is held until written, about 64 bytes an instance: refuse a range beyond memory
+      // from the first frame's size, before evaluating the rest.
+      frames.push_back(evaluate(model, scene.frame_time(first)));
+      const double bytes = static_cast<double>(last - first + 1) * static_cast<double>(frames[0].size()) * 64.0;
+      if (const double memory = physical_memory_bytes(); memory > 0.0 && bytes > memory)
+        throw InputError({}, fmt::format("--frames {}: {} frames of about {} instances each need about {:.0f} GiB, and "
+                                         "this machine has {:.0f} GiB: export fewer frames at a time",
+                                         opts->frames, last - first + 1, frames[0].size(), bytes / (1 << 30),
+                                         memory / (1 << 30)));
+      for (std::int64_t k = first + 1; k <= last; ++k) frames.push_back(evaluate(model, scene.frame_time(k)));
       when = fmt::format("frames {} to {}", first, last);
     } else {
       double t = 0.0;

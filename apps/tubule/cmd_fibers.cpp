@@ -1,11 +1,13 @@
 // `tubule fibers`: generate a scene's fiber network (paper section 5.1) and write the paths as CSV
 // (fiber,index,s_um,x_um,y_um,z_um) and, optionally, a three-view SVG with the compartment's outline,
 // so the network can be seen and checked without the renderer.
+#include "cli_values.h"
 #include "commands.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "fiber/fiber_output.h"
 #include "model/model.h"
+#include "scene/validate_memory.h"
 #include "scene_loading.h"
 
 #include <fmt/format.h>
@@ -35,14 +37,24 @@ void add_fibers_command(CLI::App& app, GlobalOptions& global) {
   cmd->add_option("scene", o->scene, "scene file (TOML) with a [fibers] table")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", o->output, "fibers CSV to write ('-' = stdout)");
   cmd->add_option("--svg", o->svg, "also write a three-view projection (top, front, side) as SVG");
-  cmd->add_option("--time", o->time_s, "scene time in seconds (the fibers' motion noise)")->check(CLI::Range(0.0, 1e9));
-  cmd->add_option("--step-nm", o->step_nm, "arc-length spacing of the CSV samples (nm)")->check(CLI::Range(0.1, 1e7));
+  cmd->add_option("--time", o->time_s, "scene time in seconds (the fibers' motion noise)")->check(finite_range(0.0, 1e9));
+  cmd->add_option("--step-nm", o->step_nm, "arc-length spacing of the CSV samples (nm)")->check(finite_range(0.1, 1e7));
   cmd->callback([o, &global] {
     if (o->output.empty() && o->svg.empty()) throw InputError({""}, "tubule fibers: give -o FILE.csv and/or --svg FILE.svg");
+    check_output_file(o->output, "-o");
+    check_output_file(o->svg, "--svg");
     Scene scene = load_scene(o->scene, global);
     if (!scene.fibers) throw InputError({o->scene, 1, 1}, "the scene has no [fibers] table: nothing to generate");
     Model model = build_model(scene);
     const FiberNetwork& net = *model.fibers;
+    // The CSV has a line of about 64 bytes per sample: refuse a spacing that would not fit in memory.
+    double total_nm = 0.0;
+    for (const Fiber& f : net.fibers) total_nm += f.length_nm();
+    if (const double memory = physical_memory_bytes(), bytes = (total_nm / o->step_nm + net.fibers.size()) * 64.0;
+        !o->output.empty() && memory > 0.0 && bytes > memory)
+      throw InputError({}, fmt::format("--step-nm {}: {:.1f} um of fibers sampled every {} nm make a CSV of about {:.0f} "
+                                       "GiB, and this machine has {:.0f} GiB: sample less often",
+                                       o->step_nm, total_nm / 1000.0, o->step_nm, bytes / (1 << 30), memory / (1 << 30)));
     if (!global.quiet)
       for (const std::string& w : net.warnings) fmt::print(stderr, "warning: {}: {}\n", o->scene, w);
     std::size_t points = 0;

@@ -1,4 +1,5 @@
 // `tubule fit`: estimates the two-state dynamic-instability parameters from a length trace.
+#include "cli_values.h"
 #include "commands.h"
 #include "dynamics/fit.h"
 #include "dynamics/trace_csv.h"
@@ -25,13 +26,13 @@ void add_fit_command(CLI::App& app, GlobalOptions& /*global*/) {
   cmd->add_option("trace", o->trace, "length trace CSV")->required()->check(CLI::ExistingFile);
   cmd->add_flag("--json", o->json, "print the result as JSON");
   cmd->add_option("--pause-um-per-min", o->fit.pause_um_per_min, "slopes at or below this are pauses (um/min)")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(finite_range(0.0, 1e6));
   cmd->add_option("--nucleation-um", o->fit.nucleation_um,
                   "a regrowth starting at or below this length is a nucleation, not a rescue (um)")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(finite_range(0.0, 1e6));
   cmd->add_option("--min-excursion-um", o->fit.min_excursion_um,
                   "ignore runs that change the length by less than this (noise in measured traces) (um)")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(finite_range(0.0, 1e6));
   cmd->callback([o] {
     LengthTrace trace = read_length_trace_csv(o->trace);
     FitResult r = fit_instability(trace, o->fit, o->trace);

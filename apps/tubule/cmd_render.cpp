@@ -1,6 +1,7 @@
 // `tubule render [SCENE] -o DIR`: PNG frames (and, with --video, an H.264 MP4 through ffmpeg) of a
 // scene, or of the built-in default scene (scenes/default.toml, embedded at build time). Frames already
 // written are kept and skipped unless --overwrite; every bad input is reported before rendering starts.
+#include "cli_values.h"
 #include "commands.h"
 #include "core/strings.h"
 #include "default_scene.h"
@@ -16,7 +17,6 @@
 
 #include <unistd.h>
 
-#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -25,27 +25,6 @@
 
 namespace tubule::cli {
 namespace {
-
-std::pair<int, int> parse_size(const std::string& s) {
-  auto x = s.find('x');
-  int w = 0, h = 0;
-  if (x == std::string::npos || std::from_chars(s.data(), s.data() + x, w).ec != std::errc() ||
-      std::from_chars(s.data() + x + 1, s.data() + s.size(), h).ec != std::errc() || w < 2 || h < 2 || w > 16384 ||
-      h > 16384)
-    throw InputError({}, fmt::format("--size {}: expected WIDTHxHEIGHT in pixels, e.g. 1280x720 (2 to 16384 each)", s));
-  return {w, h};
-}
-
-std::pair<std::int64_t, std::int64_t> parse_frames(const std::string& s, std::int64_t count) {
-  auto c = s.find(':');
-  std::int64_t a = 0, b = count - 1;
-  bool ok = c != std::string::npos && std::from_chars(s.data(), s.data() + c, a).ec == std::errc() &&
-            std::from_chars(s.data() + c + 1, s.data() + s.size(), b).ec == std::errc();
-  if (!ok) throw InputError({}, fmt::format("--frames {}: expected FIRST:LAST, e.g. 0:239", s));
-  if (a < 0 || b < a || b >= count)
-    throw InputError({}, fmt::format("--frames {}: the scene has frames 0 to {}", s, count - 1));
-  return {a, b};
-}
 
 void check_writable_directory(const std::filesystem::path& dir) {
   std::error_code ec;
@@ -138,19 +117,28 @@ void add_render_command(CLI::App& app, GlobalOptions& global) {
     if (std::string why = nothing_to_render(scene); !why.empty())
       throw InputError({scene.source.empty() ? opts->scene : scene.source, 1, 1}, why);
     int width = static_cast<int>(scene.render.width), height = static_cast<int>(scene.render.height);
-    if (!opts->size.empty()) std::tie(width, height) = parse_size(opts->size);
+    if (!opts->size.empty()) std::tie(width, height) = parse_size(opts->size, "--size", 2, 2, "1280x720");
     int spp = opts->spp ? *opts->spp : static_cast<int>(scene.render.spp);
     std::int64_t count = scene.frame_count();
     auto [first, last] = opts->frames.empty() ? std::pair<std::int64_t, std::int64_t>{0, count - 1}
-                                              : parse_frames(opts->frames, count);
-    if (!opts->video.empty()) check_video_possible(width, height);
+                                              : parse_frame_range(opts->frames, count);
     std::filesystem::path dir(opts->out);
-    check_writable_directory(dir);
+    if (std::error_code ec; std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
+      throw InputError({dir.string()}, "-o: this is a file, not a directory: give the directory for the frames");
+    const std::filesystem::path video_path(opts->video);
+    if (!opts->video.empty()) {
+      check_video_possible(width, height);
+      if (std::error_code ec; std::filesystem::is_directory(video_path, ec))
+        throw InputError({opts->video}, "--video: this is a directory; give the video's file name (e.g. out/movie.mp4)");
+    }
     if (opts->transparent) scene.render.transparent_background = true;  // RenderSettings::transparent follows
     const bool transparent = scene.render.transparent_background;
     (void)render_settings_at(scene, 0.0, 0);  // a bad highlight selection fails here
     const CameraBookmark* view = opts->view.empty() ? nullptr : &find_bookmark(scene, opts->view);
     MoleculeLibrary library = build_library(scene);
+    // The directories are created only once everything else has been checked.
+    check_writable_directory(dir);
+    if (!opts->video.empty() && video_path.has_parent_path()) check_writable_directory(video_path.parent_path());
 
     Model model = build_model(scene);
     float pad = 0.0f;
@@ -159,9 +147,7 @@ void add_render_command(CLI::App& app, GlobalOptions& global) {
     Renderer renderer(std::move(library));
     std::unique_ptr<VideoWriter> video;
     if (!opts->video.empty()) {
-      std::filesystem::path vp(opts->video);
-      if (vp.has_parent_path()) check_writable_directory(vp.parent_path());
-      video = std::make_unique<VideoWriter>(vp, width, height, scene.scene.fps);
+      video = std::make_unique<VideoWriter>(video_path, width, height, scene.scene.fps);
     }
     bool tty = isatty(2);
     auto start = std::chrono::steady_clock::now();

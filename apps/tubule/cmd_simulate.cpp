@@ -1,5 +1,6 @@
 // `tubule simulate`: one stochastic length history (Dogterom & Leibler two-state model, with optional
 // pauses), written as a trace CSV and optionally plotted as SVG.
+#include "cli_values.h"
 #include "commands.h"
 #include "core/error.h"
 #include "dynamics/instability.h"
@@ -38,20 +39,24 @@ void add_simulate_command(CLI::App& app, GlobalOptions& global) {
       "  tubule simulate --preset rusan2001-mitosis --duration-s 1800 --seed 3 -o trace.csv --svg trace.svg");
   cmd->add_option("--preset", o->preset, "literature parameter set (see --list-presets)");
   cmd->add_flag("--list-presets", o->list, "print the presets with their sources and exit");
-  cmd->add_option("--growth-um-per-min", o->vg, "growth speed v_g (um/min)");
-  cmd->add_option("--shrink-um-per-min", o->vs, "shrink speed v_s (um/min)");
-  cmd->add_option("--catastrophe-per-s", o->fcat, "catastrophe frequency f_cat (per s of growth)");
-  cmd->add_option("--rescue-per-s", o->fres, "rescue frequency f_res (per s of shrinkage)");
-  cmd->add_option("--pause-per-s", o->pause, "rate of entering a pause (per s), 0 = no pauses");
-  cmd->add_option("--pause-mean-s", o->pause_mean, "mean pause duration (s)");
-  cmd->add_option("--nucleation-delay-s", o->nucleation, "mean wait at zero length before regrowth (s)");
-  cmd->add_option("--initial-length-um", o->initial, "length at t = 0 (um)");
-  cmd->add_option("--max-length-um", o->max_length, "growth stalls at this length until a catastrophe (um)");
-  cmd->add_option("--duration-s", o->duration_s, "simulated time (s)")->check(CLI::Range(0.0, 1e7));
+  cmd->add_option("--growth-um-per-min", o->vg, "growth speed v_g (um/min)")->check(finite_range(1e-6, 1e4));
+  cmd->add_option("--shrink-um-per-min", o->vs, "shrink speed v_s (um/min)")->check(finite_range(1e-6, 1e4));
+  cmd->add_option("--catastrophe-per-s", o->fcat, "catastrophe frequency f_cat (per s of growth)")
+      ->check(finite_range(0.0, 1e3));
+  cmd->add_option("--rescue-per-s", o->fres, "rescue frequency f_res (per s of shrinkage)")->check(finite_range(0.0, 1e3));
+  cmd->add_option("--pause-per-s", o->pause, "rate of entering a pause (per s), 0 = no pauses")
+      ->check(finite_range(0.0, 1e3));
+  cmd->add_option("--pause-mean-s", o->pause_mean, "mean pause duration (s)")->check(finite_range(1e-6, 1e6));
+  cmd->add_option("--nucleation-delay-s", o->nucleation, "mean wait at zero length before regrowth (s)")
+      ->check(finite_range(0.0, 1e6));
+  cmd->add_option("--initial-length-um", o->initial, "length at t = 0 (um)")->check(finite_range(0.0, 1e4));
+  cmd->add_option("--max-length-um", o->max_length, "growth stalls at this length until a catastrophe (um)")
+      ->check(finite_range(1e-6, 1e5));
+  cmd->add_option("--duration-s", o->duration_s, "simulated time (s)")->check(finite_range(0.0, 1e7));
   cmd->add_option("--seed", o->seed, "random seed: the same seed gives the same trace");
   cmd->add_option("--sample-s", o->sample_s,
                   "sampling interval of the written trace (s), as a microscope records; 0 = the exact events")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(finite_range(0.0, 1e6));
   cmd->add_option("-o,--output", o->output, "trace CSV, written atomically ('-' = standard output)");
   cmd->add_option("--svg", o->svg, "also plot the trace as SVG to this file");
   cmd->callback([o, &global] {
@@ -64,6 +69,8 @@ void add_simulate_command(CLI::App& app, GlobalOptions& global) {
       }
       return;
     }
+    check_output_file(o->output, "-o");
+    check_output_file(o->svg, "--svg");
     InstabilityParams p;
     std::string source = "two-state parameters given on the command line";
     if (!o->preset.empty()) {
@@ -111,6 +118,22 @@ void add_simulate_command(CLI::App& app, GlobalOptions& global) {
                             "this machine has {:.0f} GiB: sample about {:.3g} times less often",
                             o->sample_s, samples, o->duration_s, samples * 64.0 / (1 << 30), memory / (1 << 30),
                             samples * 64.0 / memory));
+    }
+    // The exact history holds every switch, about 32 bytes each; switches come at most at the sum of
+    // the rates (and once per pause, per regrowth from zero): refuse a history beyond memory, and one
+    // that would take hours, before simulating.
+    {
+      const double per_s = p.catastrophe_per_s + p.rescue_per_s + p.pause_per_s +
+                           (p.pause_per_s > 0.0 ? 1.0 / p.pause_mean_s : 0.0) +
+                           (p.nucleation_delay_s > 0.0 ? 1.0 / p.nucleation_delay_s : 0.0);
+      const double events = per_s * o->duration_s;
+      const double memory = physical_memory_bytes();
+      if (memory > 0.0 && events * 32.0 > memory)
+        throw InputError({}, fmt::format("--duration-s {}: at these rates ({:.3g} switches per second) the history holds "
+                                         "about {:.3g} switches, {:.0f} GiB, and this machine has {:.0f} GiB: simulate "
+                                         "about {:.3g} times less time",
+                                         o->duration_s, per_s, events, events * 32.0 / (1 << 30), memory / (1 << 30),
+                                         events * 32.0 / memory));
     }
     RandomStream rng(static_cast<std::uint64_t>(o->seed), 0, 0, Purpose::Dynamics);
     LengthTrace exact = simulate_instability(p, o->duration_s, rng);

@@ -1,5 +1,6 @@
 // `tubule view [SCENE]`: the interactive sandbox (apps/viewer). Without SCENE it opens the built-in
 // default scene. --screenshot writes the window after N UI frames and quits (tests, documentation).
+#include "cli_values.h"
 #include "commands.h"
 #include "core/error.h"
 #include "default_scene.h"
@@ -7,7 +8,6 @@
 
 #include <fmt/format.h>
 
-#include <charconv>
 #include <memory>
 
 namespace tubule::cli {
@@ -22,27 +22,22 @@ void add_view_command(CLI::App& app, GlobalOptions& global) {
   cmd->add_option("scene", opts->scene_path, "scene file (TOML); omit for the built-in default scene");
   cmd->add_option("--size", *size, "window size WIDTHxHEIGHT in pixels (default 1280x800)");
   cmd->add_option("--render-scale", opts->render_scale, "rendered pixels per window pixel of the image (default 0.5)")
-      ->check(CLI::Range(0.05, 2.0));
+      ->check(finite_range(0.05, 2.0));
   cmd->add_option("--screenshot", opts->screenshot, "write the window to this PNG after --after-frames UI frames, then quit");
   cmd->add_option("--after-frames", opts->after_frames, "UI frames before the screenshot (default 30)")
       ->check(CLI::Range(1, 100000));
-  cmd->add_option("--time", opts->start_time_s, "scene time to open at, in seconds")->check(CLI::Range(0.0, 1e9));
+  cmd->add_option("--time", opts->start_time_s, "scene time to open at, in seconds")->check(finite_range(0.0, 1e9));
   cmd->add_option("--tab", opts->open_tab, "panel to open: a scene table (e.g. render, microtubules), View or Files");
   cmd->add_flag("--settle", opts->settle, "the screenshot also waits until the image has all its samples");
   cmd->add_option("--status", opts->status_path, "keep a status file (frames, samples, errors, reloads) for scripts");
   cmd->add_option("--widget-map", opts->widget_map_path, "keep a file of where each widget is (for GUI tests)");
   cmd->add_option("--ini", opts->ini_path, "ImGui settings file (default: none)");
-  cmd->add_option("--quit-after", opts->quit_after_s, "close after this many seconds")->check(CLI::Range(0.0, 1e6));
+  cmd->add_option("--quit-after", opts->quit_after_s, "close after this many seconds")->check(finite_range(0.0, 1e6));
   cmd->add_option("--measure", opts->measure_s, "redraw continuously for this many seconds, print UI frame rates, quit")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(finite_range(0.0, 1e6));
   cmd->add_flag("--measure-orbit", opts->measure_orbit, "while measuring, turn the camera every frame");
   cmd->callback([opts, size, &global] {
-    auto x = size->find('x');
-    int w = 0, h = 0;
-    if (x == std::string::npos || std::from_chars(size->data(), size->data() + x, w).ec != std::errc() ||
-        std::from_chars(size->data() + x + 1, size->data() + size->size(), h).ec != std::errc() || w < 320 || h < 240 ||
-        w > 16384 || h > 16384)
-      throw InputError({}, fmt::format("--size {}: expected WIDTHxHEIGHT, e.g. 1280x800 (at least 320x240)", *size));
+    auto [w, h] = parse_size(*size, "--size", 320, 240, "1280x800");
     opts->width = w;
     opts->height = h;
     opts->builtin_scene_toml = kDefaultSceneToml;

@@ -1,14 +1,22 @@
 // tubule: multi-scale procedural animations of microtubule dynamics from measured data.
 #include "commands.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/parallel.h"
+#include "core/strings.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <string_view>
+#include <vector>
 
 #include <cstdio>
 #include <memory>
 
 int main(int argc, char** argv) {
+  tubule::install_temporary_file_cleanup();  // SIGINT / SIGTERM leave no temporary file behind
   CLI::App app{
       "tubule turns measured data about microtubules into multi-scale 3D animations: from a cell full of\n"
       "microtubules down to single tubulin molecules (Klein et al., IEEE TVCG 2020, and beyond).\n"
@@ -31,6 +39,24 @@ int main(int argc, char** argv) {
   tubule::cli::add_render_command(app, global);
   tubule::cli::add_fibers_command(app, global);
   tubule::cli::add_view_command(app, global);
+
+  // An unknown command is named as such, with the one probably meant (CLI11 would say only that a
+  // subcommand is required, or that an argument is extra).
+  for (int k = 1; k < argc; ++k) {
+    std::string_view a = argv[k];
+    if (a == "--threads") {
+      ++k;
+      continue;
+    }
+    if (a.empty() || a.front() == '-') continue;
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), a) != names.end()) break;
+    std::string hint = tubule::closest_match(a, names);
+    fmt::print(stderr, "error: '{}' is not a tubule command{}: the commands are {} (tubule --help says what each does)\n",
+               a, hint.empty() ? "" : fmt::format(" (did you mean '{}'?)", hint), fmt::join(names, ", "));
+    return 1;
+  }
 
   std::unique_ptr<tubule::ThreadLimit> limit;
   app.parse_complete_callback([&] { limit = std::make_unique<tubule::ThreadLimit>(global.threads); });

@@ -14,6 +14,10 @@ namespace tubule {
 namespace {
 
 constexpr std::size_t kMaxErrors = 20;
+// Bounds of what a trace may hold: far beyond any measurement, near enough that the cap generator's
+// row counts and the scene's memory estimate stay finite integers.
+constexpr double kMaxLengthUm = 1e5;
+constexpr double kMaxTimeS = 1e9;
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -86,7 +90,9 @@ LengthTrace parse_length_trace_csv(std::string_view text, std::string_view sourc
         error(line_no, 1, fmt::format("the header must be 'time_s,length_um' or 'time_s,length_um,phase', got '{}'",
                                       line));
       }
-      columns = static_cast<int>(f.size());
+      // A bad header's column count is not trusted: the rows are read as two or three columns, so a
+      // one-column header cannot make a one-field row pass the column check.
+      columns = f.size() == 3 ? 3 : 2;
       with_phase = columns == 3;
       continue;
     }
@@ -108,6 +114,9 @@ LengthTrace parse_length_trace_csv(std::string_view text, std::string_view sourc
     } else if (!parse_number(f[0], p.t_s)) {
       error(line_no, 1, fmt::format("time_s must be a number, got '{}'", f[0]));
       ok = false;
+    } else if (std::abs(p.t_s) > kMaxTimeS) {
+      error(line_no, 1, fmt::format("time_s = {} is out of range: within +-{:g} s (about 30 years)", p.t_s, kMaxTimeS));
+      ok = false;
     }
     int col2 = static_cast<int>(line.find(',')) + 2;
     if (f[1].empty()) {
@@ -118,6 +127,11 @@ LengthTrace parse_length_trace_csv(std::string_view text, std::string_view sourc
       ok = false;
     } else if (p.length_um < 0.0) {
       error(line_no, col2, fmt::format("length_um = {} is negative: a length is >= 0", p.length_um));
+      ok = false;
+    } else if (p.length_um > kMaxLengthUm) {
+      error(line_no, col2, fmt::format("length_um = {} is out of range: at most {} um (microtubules are micrometres "
+                                       "to about a hundred micrometres long; is the unit micrometres?)",
+                                       p.length_um, kMaxLengthUm));
       ok = false;
     }
     GrowthPhase ph = GrowthPhase::Paused;

@@ -8,9 +8,12 @@
 #include <gemmi/resinfo.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <system_error>
 
 namespace tubule {
+
+constexpr double kMaxCoordinateA = 1e5;  // 10 um: far beyond any molecule's, within float precision
 
 std::size_t StructureChain::polymer_atom_count() const {
   return static_cast<std::size_t>(std::count_if(atoms.begin(), atoms.end(),
@@ -64,6 +67,15 @@ Structure read_structure(const std::filesystem::path& path) {
           if (!altloc) altloc = a.altloc;
           if (a.altloc != altloc) continue;
         }
+        // gemmi reads "nan" and "inf" as coordinates; a molecule spans at most a few hundred Angstrom,
+        // so coordinates beyond kMaxCoordinateA are a broken file, not a structure.
+        for (double x : {a.pos.x, a.pos.y, a.pos.z})
+          if (!std::isfinite(x) || std::abs(x) > kMaxCoordinateA)
+            throw InputError({path.string()},
+                             fmt::format("atom {} ('{}' of residue {} {} in chain {}) has the coordinates ({}, {}, {}) "
+                                         "Angstrom: each must be a finite number within +-{:g}",
+                                         a.serial, a.name, res.name, res.seqid.num.value, ch.name, a.pos.x, a.pos.y,
+                                         a.pos.z, kMaxCoordinateA));
         any = true;
         float r = a.element.vdw_r();
         if (!(r > 0.0f)) r = 1.7f;  // unknown element: a carbon

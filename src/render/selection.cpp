@@ -89,9 +89,9 @@ Selection parse_selection(const std::string& text, const std::string& where) {
     else if (w == "seam") s.seam = true;
     else if (w == "protofilament" || w == "pf" || w == "mt" || w == "row") {
       int value = -1;
-      if (i + 1 >= words.size() ||
-          std::from_chars(words[i + 1].data(), words[i + 1].data() + words[i + 1].size(), value).ec != std::errc() ||
-          value < 0)
+      const std::string* next = i + 1 < words.size() ? &words[i + 1] : nullptr;
+      const auto r = next ? std::from_chars(next->data(), next->data() + next->size(), value) : std::from_chars_result{};
+      if (!next || r.ec != std::errc() || r.ptr != next->data() + next->size() || value < 0)  // "pf 3x" is no number
         throw fail(fmt::format("selection \"{}\": '{}' needs a number after it (e.g. \"{} 3\")", text, w, w));
       ++i;
       (w == "mt" ? s.mt : w == "row" ? s.row : s.pf) = value;

@@ -41,15 +41,29 @@ void check_video_possible(int width, int height) {
                          "PNG frames can still be written without --video");
 }
 
+void check_video_path(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError({path.string()}, "--video: this is a directory; give the video's file name (e.g. out/movie.mp4)");
+  const std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
+  if (!std::filesystem::is_directory(dir, ec))
+    throw InputError({path.string()}, fmt::format("--video: the directory '{}' does not exist", dir.string()));
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw InputError({path.string()}, fmt::format("--video: the directory '{}' is not writable", dir.string()));
+}
+
 VideoWriter::VideoWriter(const std::filesystem::path& path, int width, int height, double fps)
     : path_(path), width_(width), height_(height) {
   check_video_possible(width, height);
+  check_video_path(path);
   ::signal(SIGPIPE, SIG_IGN);
   std::string ffmpeg = find_ffmpeg();
   temp_ = path_;
   temp_ += ".partial.mp4";
   log_ = path_;
   log_ += ".ffmpeg.log";
+  temp_guard_.emplace(temp_);
+  log_guard_.emplace(log_);
   {
     std::ofstream probe(temp_, std::ios::binary);
     if (!probe) throw InputError({path_.string()}, "cannot write the video here (does the directory exist, and is it writable?)");

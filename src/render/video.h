@@ -4,9 +4,11 @@
 // status is checked; the MP4 is written under a temporary name and renamed when ffmpeg succeeded.
 #pragma once
 
+#include "core/atomic_file.h"
 #include "render/image.h"
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace tubule {
@@ -17,6 +19,10 @@ std::string find_ffmpeg();
 // Throws InputError before anything is started when ffmpeg is missing or the size is odd (yuv420p
 // needs even width and height).
 void check_video_possible(int width, int height);
+
+// Throws InputError naming `path` when the video cannot be written there: it is a directory, or its
+// directory does not exist. Checked before any frame is rendered.
+void check_video_path(const std::filesystem::path& path);
 
 class VideoWriter {
  public:
@@ -30,6 +36,7 @@ class VideoWriter {
 
  private:
   std::filesystem::path path_, temp_, log_;
+  std::optional<TemporaryFileGuard> temp_guard_, log_guard_;  // removed if a signal ends the process
   int width_, height_;
   int fd_ = -1;
   int pid_ = -1;

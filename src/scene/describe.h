@@ -35,6 +35,11 @@ struct EnumName {
 };
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
+// The widest ranges a scene's numbers may take (docs/architecture.md, "numbers from outside"): times of
+// about 30 years, places within a metre, far beyond any cell's but within float precision of a picture
+// and the integer counts derived from them.
+inline constexpr double kMaxTimeS = 1e9;
+inline constexpr double kMaxPlaceNm = 1e9;
 
 // A presentation hint, not a key: the fields of a table that follow group(v, name) belong to that group,
 // up to the next group() in the same table; a nested table starts in its parent's group, and a group()
@@ -82,9 +87,9 @@ void describe(V& v, SphereStateParams& p) {
 
 template <class V>
 void describe(V& v, TransitionParams& p) {
-  v.field({"start_s", "s", "time the first instance starts moving", 0, kInf}, p.start_s);
-  v.field({"end_s", "s", "time the last instance arrives", 0, kInf}, p.end_s);
-  v.field({"travel_s", "s", "each instance's own travel time (not used with order = \"together\")", 0, kInf},
+  v.field({"start_s", "s", "time the first instance starts moving", 0, kMaxTimeS}, p.start_s);
+  v.field({"end_s", "s", "time the last instance arrives", 0, kMaxTimeS}, p.end_s);
+  v.field({"travel_s", "s", "each instance's own travel time (not used with order = \"together\")", 0, kMaxTimeS},
           p.travel_s);
   v.choice({"order", "", "staging order of the instances (instance-dependent timing)"}, p.order,
            std::span(kStagingOrderNames));

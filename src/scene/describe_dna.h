@@ -11,18 +11,22 @@ namespace tubule {
 inline constexpr EnumName<UnwindDirection> kUnwindDirectionNames[] = {
     {UnwindDirection::FromStart, "from_start"}, {UnwindDirection::FromEnd, "from_end"}};
 
+// A DNA path's control points: within 10 mm (a DNA of the largest base_pairs is 3.4 mm long); the
+// path's length is also counted against memory (validate.cpp), as its fiber table holds a node per 20 nm.
+inline constexpr double kMaxDnaPlaceNm = 1e7;
+
 template <class V>
 void describe(V& v, DnaPoint& p) {
-  v.field({"x_nm", "nm", "control point of the DNA's path", -kInf, kInf}, p.x_nm);
-  v.field({"y_nm", "nm", "", -kInf, kInf}, p.y_nm);
-  v.field({"z_nm", "nm", "", -kInf, kInf}, p.z_nm);
+  v.field({"x_nm", "nm", "control point of the DNA's path", -kMaxDnaPlaceNm, kMaxDnaPlaceNm}, p.x_nm);
+  v.field({"y_nm", "nm", "", -kMaxDnaPlaceNm, kMaxDnaPlaceNm}, p.y_nm);
+  v.field({"z_nm", "nm", "", -kMaxDnaPlaceNm, kMaxDnaPlaceNm}, p.z_nm);
 }
 
 template <class V>
 void describe(V& v, DnaUnwindParams& p) {
-  v.field({"start_s", "s", "time the first base-pair step starts unwinding", 0, kInf}, p.start_s);
-  v.field({"end_s", "s", "time the last step is unwound", 0, kInf}, p.end_s);
-  v.field({"travel_s", "s", "each step's own unwinding time: the width of the unwinding front", 0, kInf},
+  v.field({"start_s", "s", "time the first base-pair step starts unwinding", 0, kMaxTimeS}, p.start_s);
+  v.field({"end_s", "s", "time the last step is unwound", 0, kMaxTimeS}, p.end_s);
+  v.field({"travel_s", "s", "each step's own unwinding time: the width of the unwinding front", 0, kMaxTimeS},
           p.travel_s);
   v.choice({"direction", "", "where the unwinding starts (that end stays in place; the wound part turns)"},
            p.direction, std::span(kUnwindDirectionNames));

@@ -95,24 +95,24 @@ void describe(V& v, RenderParams& p) {
 // The keys of a view that a camera-path key and a bookmark share (same names in both structs).
 template <class V, class View>
 void describe_view(V& v, View& k) {
-  v.field({"position_x_nm", "nm", "camera position", -kInf, kInf}, k.position_x_nm);
-  v.field({"position_y_nm", "nm", "", -kInf, kInf}, k.position_y_nm);
-  v.field({"position_z_nm", "nm", "", -kInf, kInf}, k.position_z_nm);
-  v.field({"target_x_nm", "nm", "point looked at", -kInf, kInf}, k.target_x_nm);
-  v.field({"target_y_nm", "nm", "", -kInf, kInf}, k.target_y_nm);
-  v.field({"target_z_nm", "nm", "", -kInf, kInf}, k.target_z_nm);
-  v.field({"up_x", "", "up direction (need not be unit or exactly perpendicular)", -kInf, kInf}, k.up_x);
-  v.field({"up_y", "", "", -kInf, kInf}, k.up_y);
-  v.field({"up_z", "", "", -kInf, kInf}, k.up_z);
+  v.field({"position_x_nm", "nm", "camera position", -kMaxPlaceNm, kMaxPlaceNm}, k.position_x_nm);
+  v.field({"position_y_nm", "nm", "", -kMaxPlaceNm, kMaxPlaceNm}, k.position_y_nm);
+  v.field({"position_z_nm", "nm", "", -kMaxPlaceNm, kMaxPlaceNm}, k.position_z_nm);
+  v.field({"target_x_nm", "nm", "point looked at", -kMaxPlaceNm, kMaxPlaceNm}, k.target_x_nm);
+  v.field({"target_y_nm", "nm", "", -kMaxPlaceNm, kMaxPlaceNm}, k.target_y_nm);
+  v.field({"target_z_nm", "nm", "", -kMaxPlaceNm, kMaxPlaceNm}, k.target_z_nm);
+  v.field({"up_x", "", "up direction (need not be unit or exactly perpendicular)", -1e6, 1e6}, k.up_x);
+  v.field({"up_y", "", "", -1e6, 1e6}, k.up_y);
+  v.field({"up_z", "", "", -1e6, 1e6}, k.up_z);
   v.field({"fov_deg", "deg", "vertical field of view", 0.01, 179}, k.fov_deg);
 }
 
 template <class V>
 void describe(V& v, CameraKey& k) {
-  v.field({"t_s", "s", "time of this key", 0, kInf}, k.t_s);
+  v.field({"t_s", "s", "time of this key", 0, kMaxTimeS}, k.t_s);
   describe_view(v, k);
-  v.field({"focus_nm", "nm", "focus distance (0 = distance to the target)", 0, kInf}, k.focus_nm);
-  v.field({"aperture_nm", "nm", "lens radius (thin lens)", 0, kInf}, k.aperture_nm);
+  v.field({"focus_nm", "nm", "focus distance (0 = distance to the target)", 0, kMaxPlaceNm}, k.focus_nm);
+  v.field({"aperture_nm", "nm", "lens radius (thin lens)", 0, kMaxPlaceNm}, k.aperture_nm);
 }
 
 template <class V>
@@ -131,8 +131,8 @@ void describe(V& v, CameraParams& p) {
   v.field({"distance_scale", "", "without keys: multiplies the distance that just frames the scene", 0.001, 1e6},
           p.distance_scale);
   v.field({"fov_deg", "deg", "without keys: vertical field of view", 0.01, 179}, p.fov_deg);
-  v.field({"focus_nm", "nm", "without keys: focus distance (0 = distance to the scene centre)", 0, kInf}, p.focus_nm);
-  v.field({"aperture_nm", "nm", "without keys: lens radius (thin lens)", 0, kInf}, p.aperture_nm);
+  v.field({"focus_nm", "nm", "without keys: focus distance (0 = distance to the scene centre)", 0, kMaxPlaceNm}, p.focus_nm);
+  v.field({"aperture_nm", "nm", "without keys: lens radius (thin lens)", 0, kMaxPlaceNm}, p.aperture_nm);
   group(v, "path");
   v.table_array({"key", "", "camera path: keys of position, target, up, field of view, focus and aperture, "
                             "interpolated smoothly (Catmull-Rom) in time order"},
@@ -143,7 +143,7 @@ void describe(V& v, CameraParams& p) {
            "follow_from_s; -1: it does not move",
            -1, 1e9},
           p.follow_microtubule);
-  v.field({"follow_from_s", "s", "the time at which the camera is where its keys (or the framing) put it", 0, kInf},
+  v.field({"follow_from_s", "s", "the time at which the camera is where its keys (or the framing) put it", 0, kMaxTimeS},
           p.follow_from_s);
   v.field({"follow_smoothing_s", "s",
            "the followed end's position is averaged over this window about each time, so the camera eases "

@@ -11,10 +11,13 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 namespace tubule {
 namespace {
+
+constexpr double kMaxKeyTimeS = 1e9;  // keyframe times: any animation's, with room (about 30 years)
 
 std::string type_name(const toml::node& n) {
   switch (n.type()) {
@@ -261,6 +264,13 @@ class Reader {
         continue;
       }
       TrackKey k{number_of(*pair->get(0)), number_of(*pair->get(1))};
+      if (!std::isfinite(k.t) || std::abs(k.t) > kMaxKeyTimeS) {
+        // TOML has nan and inf; a NaN time would pass the order check below (NaN compares false).
+        error(*pair->get(0), fmt::format("a key time of '{}' must be a finite number of seconds (within +-{:g}), got {}",
+                                         name, kMaxKeyTimeS, k.t));
+        ok = false;
+        continue;
+      }
       if (!out.empty() && k.t < out.back().t) {
         error(e, fmt::format("the keys of '{}' must be in time order: {} s comes after {} s", name, k.t, out.back().t));
         ok = false;
@@ -305,12 +315,101 @@ class Reader {
   std::vector<std::string> known_;
 };
 
+// toml++ 3.3 parses nested arrays and inline tables recursively and keeps dotted keys and table headers
+// as nested tables that it destroys recursively: a file nesting tens of thousands of levels overflows the
+// stack (3.4 added depth limits). So the text is scanned first for how deep it nests, counting each open
+// array or inline table and each dot of a key (outside strings and comments); a scene nests a few levels.
+constexpr int kMaxNesting = 100;
+
+std::optional<Diagnostic> nesting_too_deep(std::string_view text, const std::string& file) {
+  struct Open {
+    char kind;  // '[' array, '{' inline table
+    int key_dots;  // the dots of the key whose value it is
+  };
+  std::vector<Open> open;
+  int outer_dots = 0;  // the dots of the keys of the open values
+  int dots = 0;        // the dots of the key being read
+  bool in_key = true, in_header = false, line_start = true;
+  int line = 1;
+  std::size_t line_begin = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line, line_begin = i + 1;
+      if (open.empty()) in_key = true, dots = 0, in_header = false, line_start = true;
+      continue;
+    }
+    if (c == '#') {  // a comment, to the end of the line
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+      continue;
+    }
+    if (c == '"' || c == '\'') {  // a string: skipped (multi-line ones may hold newlines)
+      const bool multi = text.substr(i, 3) == std::string_view(c == '"' ? "\"\"\"" : "'''");
+      std::size_t j = i + (multi ? 3 : 1);
+      for (; j < text.size(); ++j) {
+        if (c == '"' && text[j] == '\\') {
+          ++j;
+          continue;
+        }
+        if (text[j] == '\n') {
+          if (!multi) break;  // an unterminated string: the parser reports it
+          ++line, line_begin = j + 1;
+        }
+        if (text[j] == c && (!multi || text.substr(j, 3) == text.substr(i, 3))) {
+          j += multi ? 2 : 0;
+          break;
+        }
+      }
+      i = j < text.size() && text[j] != '\n' ? j : j - 1;
+      line_start = false;
+      continue;
+    }
+    if (c == ' ' || c == '\t' || c == '\r') continue;
+    const bool at_line_start = line_start;
+    line_start = false;
+    int depth = 0;
+    if (c == '[' && at_line_start && open.empty()) {  // a table header: [a.b] or [[a.b]]
+      in_header = in_key = true, dots = 0;
+      if (i + 1 < text.size() && text[i + 1] == '[') ++i;
+      continue;
+    }
+    if (c == ']' && in_header) {
+      in_header = in_key = false;
+      continue;
+    }
+    if (in_key && c == '.') {
+      ++dots;
+      depth = outer_dots + static_cast<int>(open.size()) + dots;
+    } else if (in_key && c == '=') {
+      in_key = false;
+    } else if (!in_key && (c == '[' || c == '{')) {
+      open.push_back({c, dots});
+      outer_dots += dots;
+      in_key = c == '{', dots = 0;
+      depth = outer_dots + static_cast<int>(open.size());
+    } else if (!open.empty() && (c == ']' || c == '}')) {
+      outer_dots -= open.back().key_dots;
+      open.pop_back();
+      in_key = false, dots = 0;
+    } else if (c == ',' && !open.empty() && open.back().kind == '{') {
+      in_key = true, dots = 0;
+    }
+    if (depth > kMaxNesting)
+      return Diagnostic{{file, line, static_cast<int>(i - line_begin) + 1},
+                        fmt::format("the TOML nests more than {} levels deep here (tables, dotted keys, arrays or inline "
+                                    "tables inside one another): a scene nests a few levels, so this is not a scene",
+                                    kMaxNesting)};
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 SceneReadResult read_scene_string(std::string_view text, std::string_view source_name) {
   SceneLocations locs;
   locs.file = std::string(source_name);
   toml::table root;
+  if (auto deep = nesting_too_deep(text, locs.file)) throw InputError({*deep});
   try {
     root = toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {

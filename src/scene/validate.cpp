@@ -1,6 +1,7 @@
 // Checks that span several keys of a scene (single keys are checked against their ranges by the reader).
 #include "core/strings.h"
 #include "dynamics/trace_csv.h"
+#include "fiber/fiber.h"
 #include "lattice/lattice_spec.h"
 #include "scene/locations.h"
 #include "scene/render_params.h"
@@ -42,13 +43,20 @@ void validate_dna(const Scene& scene, const SceneLocations& where, std::vector<D
                                          u.end_s, scene.scene.duration_s));
   if (d.point.size() == 1)
     err("dna.point", "'dna.point' needs at least two [[dna.point]] tables (or none, for a straight DNA along +z)");
+  double path_nm = 0.0;  // the control polygon's length: about the spline's
   for (std::size_t k = 1; k < d.point.size(); ++k) {
     const DnaPoint &a = d.point[k - 1], &b = d.point[k];
     if (a == b) {
       err(fmt::format("dna.point[{}]", k), fmt::format("'dna.point[{}]' repeats the point before it", k));
       break;
     }
+    path_nm += std::hypot(b.x_nm - a.x_nm, b.y_nm - a.y_nm, b.z_nm - a.z_nm);
   }
+  // The path's fiber table holds a node per kFiberTableSpacingNm of its length, about 100 bytes each.
+  if (d.point.size() >= 2)
+    check_fits_memory(where, errors, "dna.point", fmt::format("{} points", d.point.size()),
+                      fmt::format("a path {:.3g} nm long", path_nm), path_nm / kFiberTableSpacingNm * 100.0,
+                      "the path through 'dna.point'");
 }
 
 }  // namespace
@@ -105,8 +113,14 @@ static void validate_dynamics(const Scene& scene, const DynamicsParams& d, const
                                             track.max_length_um(), max_length_key, max_length_um));
     } catch (const InputError& e) {
       SourcePos key = where.at(dyn + "trace_csv");
+      // An error within the trace points at its line; one about the file as a whole (it cannot be opened)
+      // points at the key and names the path that was looked for.
       for (const Diagnostic& x : e.diagnostics())
-        errors.push_back({x.where.line > 0 ? x.where : key, x.message + fmt::format(" (the trace of '{}trace_csv')", dyn)});
+        errors.push_back(x.where.line > 0
+                             ? Diagnostic{x.where, x.message + fmt::format(" (the trace of '{}trace_csv')", dyn)}
+                             : Diagnostic{key, fmt::format("'{}trace_csv' = \"{}\": {}: {}", dyn, d.trace_csv,
+                                                           x.where.file.empty() ? path.string() : x.where.file,
+                                                           x.message)});
     }
   }
   if (d.source == LengthSource::Keyframes && d.length_um.max_value() > max_length_um)
@@ -197,15 +211,36 @@ static void validate_microtubules(const Scene& scene, const SceneLocations& wher
   }
 }
 
+// A view (a camera-path key or a bookmark) needs a direction to look in and an up direction.
+template <class View>
+static void validate_view(const View& v, const std::string& p, const std::string& what, const SceneLocations& where,
+                          std::vector<Diagnostic>& errors) {
+  if (v.position_x_nm == v.target_x_nm && v.position_y_nm == v.target_y_nm && v.position_z_nm == v.target_z_nm)
+    errors.push_back({where.at(p), fmt::format("'{}'{} looks at its own position: the target must differ from the "
+                                               "position",
+                                               p, what)});
+  if (v.up_x == 0.0 && v.up_y == 0.0 && v.up_z == 0.0)
+    errors.push_back({where.at(p), fmt::format("'{}'{} has no up direction: up_x, up_y and up_z are all 0", p, what)});
+}
+
+// [[camera.key]]: a path through views in time order (the spline divides by the time between keys).
+static void validate_camera_keys(const CameraParams& c, const SceneLocations& where, std::vector<Diagnostic>& errors) {
+  for (std::size_t k = 0; k < c.key.size(); ++k) {
+    std::string p = fmt::format("camera.key[{}]", k);
+    validate_view(c.key[k], p, "", where, errors);
+    if (k > 0 && !(c.key[k].t_s > c.key[k - 1].t_s))
+      errors.push_back({where.at(p + ".t_s"), fmt::format("'{}.t_s' = {} s must come after the key before it ({} s): "
+                                                          "camera keys are in time order, each at its own time",
+                                                          p, c.key[k].t_s, c.key[k - 1].t_s)});
+  }
+}
+
 // [[camera.bookmark]]: a view needs a direction, and `tubule render --view NAME` a name that picks one.
 static void validate_bookmarks(const CameraParams& c, const SceneLocations& where, std::vector<Diagnostic>& errors) {
   for (std::size_t k = 0; k < c.bookmark.size(); ++k) {
     const CameraBookmark& b = c.bookmark[k];
     std::string p = fmt::format("camera.bookmark[{}]", k);
-    if (b.position_x_nm == b.target_x_nm && b.position_y_nm == b.target_y_nm && b.position_z_nm == b.target_z_nm)
-      errors.push_back({where.at(p), fmt::format("'{}' (\"{}\") looks at its own position: the target must differ from "
-                                                 "the position",
-                                                 p, b.name)});
+    validate_view(b, p, fmt::format(" (\"{}\")", b.name), where, errors);
     for (std::size_t j = 0; j < k; ++j)
       if (!b.name.empty() && c.bookmark[j].name == b.name) {
         errors.push_back(
@@ -260,6 +295,7 @@ void validate_scene(const Scene& scene, const SceneLocations& where, std::vector
   auto err = [&](const std::string& path, std::string msg) { errors.push_back({where.at(path), std::move(msg)}); };
   auto warn = [&](const std::string& path, std::string msg) { warnings.push_back({where.at(path), std::move(msg)}); };
 
+  validate_camera_keys(scene.camera, where, errors);
   validate_bookmarks(scene.camera, where, errors);
   validate_follow(scene, where, errors);
   validate_orders(scene, where, warnings);

@@ -1,0 +1,473 @@
+// The bad-input catalogue: each case is an input (files written into a fresh directory), a command as a
+// user types it, and what must come of it: a non-zero exit status that is tubule's own (1 for bad input,
+// CLI11's 100-114 for a malformed command line; never 2, an internal error, nor a signal or a time-out),
+// an error naming the file with line:col, the key or the flag, no internal message (a failed check,
+// bad_alloc, a sanitizer's report), and no file left behind: the directory holds only the inputs after.
+// Every reader of outside data and every subcommand's options are here (docs/architecture.md, "numbers
+// from outside"); a new reader or option adds its cases.
+#include "core/atomic_file.h"
+#include "test_paths.h"
+
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <thread>
+
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+namespace tubule {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BadInput {
+  std::string name;
+  std::vector<std::pair<std::string, std::string>> files;  // written into the case's directory
+  std::string args;                                        // {dir} is the case's directory
+  std::vector<std::string> expect;                         // regular expressions ({dir} too), each must match
+};
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string repeat(const std::string& s, int n) {
+  std::string out;
+  out.reserve(s.size() * static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) out += s;
+  return out;
+}
+
+// Small valid scenes of each kind, to be broken one key at a time.
+const std::string kAssembly =
+    "[scene]\nfps = 10\nduration_s = 1.0\n\n[assembly]\ncount = 20\nmolecule_radius_nm = 3.0\n\n"
+    "[[assembly.state]]\nkind = \"scatter\"\nextent_nm = 150.0\n\n[[assembly.state]]\nkind = \"sphere\"\n"
+    "radius_nm = 50.0\n\n[[assembly.transition]]\nstart_s = 0.2\nend_s = 0.8\n";
+const std::string kTube = "[scene]\nfps = 10\nduration_s = 1.0\n\n[microtubules]\ncount = 1\nlayout = \"line\"\n"
+                          "fiber_length_um = 0.3\n";
+const std::string kDna = "[scene]\nfps = 10\nduration_s = 1.0\n\n[dna]\nbase_pairs = 20\n";
+const std::string kTrace = "time_s,length_um\n0,0.1\n1,0.2\n2,0.15\n";
+
+// A PDB atom line (columns as the format fixes them) with the coordinates as given text.
+std::string pdb_atom(int serial, const char* name, const char* res, char chain, int seq, const char* x, const char* y,
+                     const char* z, const char* element) {
+  char line[96];
+  std::snprintf(line, sizeof line, "ATOM  %5d %-4s %3s %c%4d    %8s%8s%8s  1.00  0.00          %2s\n", serial, name,
+                res, chain, seq, x, y, z, element);
+  return line;
+}
+
+std::string two_chain_pdb(const char* bad_x) {
+  return pdb_atom(1, "CA", "GLY", 'A', 1, "1.000", "2.000", "3.000", "C") +
+         pdb_atom(2, "CA", "GLY", 'A', 2, bad_x, "2.000", "3.000", "C") +
+         pdb_atom(3, "CA", "GLY", 'B', 1, "40.000", "2.000", "3.000", "C") + "END\n";
+}
+
+std::string with_structure(const std::string& file) {
+  return kTube + "\n[molecule]\nstructure = \"" + file + "\"\nalpha_chain = \"A\"\nbeta_chain = \"B\"\n";
+}
+
+std::string measured(const std::string& csv) {
+  return kTube + "\n[microtubules.dynamics]\nsource = \"measured\"\ntrace_csv = \"" + csv + "\"\n";
+}
+
+std::string masked(const std::string& mask, const std::string& extra = "") {
+  return "[scene]\nduration_s = 1.0\n\n[cell.compartment]\nkind = \"mask\"\npath = \"" + mask +
+         "\"\nformat = \"tiff\"\nsize_x = 64\nsize_y = 48\nsize_z = 12\nvoxel_x_um = 0.5\nvoxel_y_um = 0.5\n"
+         "voxel_z_um = 0.5\norigin_x_um = -16.0\norigin_y_um = -12.0\norigin_z_um = -3.0\n" +
+         extra + "\n[fibers]\ncount = 3\nmax_length_um = 5.0\n";
+}
+
+std::vector<BadInput> catalogue() {
+  const std::string S = "{dir}/s.toml";  // the scene of most cases
+  const std::string cli = "(error|Error|ERROR)";
+  std::vector<BadInput> c = {
+      // --- The scene reader: TOML, keys, types, ranges ---
+      {"toml_deep_dotted_key", {{"s.toml", "a" + repeat(".a", 50000) + " = 1\n"}}, "validate " + S,
+       {S + ":1:\\d+: the TOML nests more than 100 levels"}},
+      {"toml_deep_table_header", {{"s.toml", "[a" + repeat(".a", 50000) + "]\n"}}, "validate " + S,
+       {S + ":1:\\d+: the TOML nests more than 100 levels"}},
+      {"toml_deep_array_of_tables", {{"s.toml", "[[a" + repeat(".a", 50000) + "]]\n"}}, "validate " + S,
+       {S + ":1:\\d+: the TOML nests more than 100 levels"}},
+      {"toml_deep_arrays", {{"s.toml", "x = " + repeat("[", 50000) + repeat("]", 50000) + "\n"}}, "validate " + S,
+       {S + ":1:\\d+: the TOML nests more than 100 levels"}},
+      {"toml_deep_inline_tables", {{"s.toml", "x = " + repeat("{a=", 50000) + "1" + repeat("}", 50000) + "\n"}},
+       "validate " + S, {S + ":1:\\d+: the TOML nests more than 100 levels"}},
+      {"toml_unterminated_string", {{"s.toml", "[scene]\nfps = \"30\n"}}, "validate " + S, {S + ":2:\\d+: TOML syntax error"}},
+      {"toml_binary_garbage", {{"s.toml", std::string("\x7f" "ELF\x02\x01\x01\0\0\0\xff\xfe", 14)}}, "validate " + S,
+       {S + ":1:\\d+: TOML syntax error"}},
+      {"toml_invalid_utf8", {{"s.toml", "[scene]\nname = \"\xc3\x28\"\n"}}, "validate " + S, {S + ":2:\\d+: TOML syntax error"}},
+      {"scene_empty_file", {{"s.toml", ""}}, "validate " + S, {S + ":1:1: the scene has nothing to animate"}},
+      {"scene_unknown_key", {{"s.toml", "[scene]\nfsp = 30\n" + kAssembly.substr(kAssembly.find("duration_s"))}}, "validate " + S,
+       {S + ":2:1: unknown key 'fsp' \\(did you mean 'fps'\\?\\)"}},
+      {"scene_wrong_type", {{"s.toml", "[scene]\nfps = \"thirty\"\n" + kAssembly.substr(kAssembly.find("duration_s"))}}, "validate " + S,
+       {S + ":2:7: 'scene.fps' must be"}},
+      {"scene_out_of_range", {{"s.toml", kAssembly + "\n[render]\nspp = -4\n"}}, "validate " + S,
+       {S + ":\\d+:7: 'render.spp' = -4 is out of range"}},
+      {"scene_nan_value", {{"s.toml", kAssembly + "\n[render]\nexposure = nan\n"}}, "validate " + S,
+       {S + ":\\d+:12: 'render.exposure' = nan is out of range"}},
+      {"scene_inf_value", {{"s.toml", kAssembly + "\n[camera]\ndistance_scale = inf\n"}}, "validate " + S,
+       {S + ":\\d+:\\d+: 'camera.distance_scale' = inf is out of range"}},
+      {"scene_nan_keyframe_time", {{"s.toml", kAssembly + "\n[camera]\nfov_deg = { keys = [[nan, 30.0], [1.0, 40.0]] }\n"}},
+       "validate " + S, {S + ":\\d+:\\d+: a key time of 'camera.fov_deg' must be a finite number"}},
+      {"scene_inf_keyframe_time", {{"s.toml", kAssembly + "\n[camera]\nfov_deg = { keys = [[0.0, 30.0], [inf, 40.0]] }\n"}},
+       "validate " + S, {S + ":\\d+:\\d+: a key time of 'camera.fov_deg' must be a finite number"}},
+      {"scene_keyframes_out_of_order", {{"s.toml", kAssembly + "\n[camera]\nfov_deg = { keys = [[1.0, 30.0], [0.0, 40.0]] }\n"}},
+       "validate " + S, {S + ":\\d+:\\d+: the keys of 'camera.fov_deg' must be in time order"}},
+      {"scene_keyframes_empty", {{"s.toml", kAssembly + "\n[camera]\nfov_deg = { keys = [] }\n"}}, "validate " + S,
+       {S + ":\\d+:\\d+: 'camera.fov_deg.keys' must be a non-empty array"}},
+      {"scene_keyframe_not_a_pair", {{"s.toml", kAssembly + "\n[camera]\nfov_deg = { keys = [[0.0, 30.0, 5.0]] }\n"}},
+       "validate " + S, {S + ":\\d+:\\d+: each key of 'camera.fov_deg' must be \\[time_s, value\\]"}},
+      {"scene_huge_assembly", {{"s.toml", "[scene]\nduration_s = 1.0\n[assembly]\ncount = 1000000000000\n"}},
+       "validate " + S, {S + ":4:9: 'assembly.count' = 1000000000000 is out of range"}},
+      {"scene_huge_microtubule_count", {{"s.toml", "[microtubules]\ncount = 100000\nfiber_length_um = 100.0\n"}},
+       "validate " + S, {S + ":2:\\d+: 'microtubules.count' = 100000: .* GiB, and this machine has"}},
+      {"scene_dna_point_far_away",
+       {{"s.toml", kDna + "\n[[dna.point]]\nx_nm = 0.0\n\n[[dna.point]]\nx_nm = 1e12\n"}}, "validate " + S,
+       {S + ":\\d+:\\d+: 'dna.point\\[1\\].x_nm' = 1000000000000 is out of range"}},
+      {"scene_dna_path_too_long",
+       {{"s.toml", kDna + repeat("\n[[dna.point]]\nx_nm = 1e7\n\n[[dna.point]]\nx_nm = -1e7\n", 3000)}},
+       "validate " + S, {S + ":\\d+:\\d+: 'dna.point' = 6000 points: a path .* nm long, about \\d+ GiB"}},
+      {"scene_dna_repeated_point", {{"s.toml", kDna + "\n[[dna.point]]\nx_nm = 1.0\n\n[[dna.point]]\nx_nm = 1.0\n"}},
+       "validate " + S, {S + ":\\d+:\\d+: 'dna.point\\[1\\]' repeats the point before it"}},
+      {"scene_camera_key_looks_at_itself",
+       {{"s.toml", kAssembly + "\n[[camera.key]]\nt_s = 0.0\nposition_x_nm = 5.0\nposition_y_nm = 0.0\nposition_z_nm = 0.0\n"
+                               "target_x_nm = 5.0\ntarget_y_nm = 0.0\ntarget_z_nm = 0.0\n"}},
+       "validate " + S, {S + ":\\d+:1: 'camera.key\\[0\\]' looks at its own position"}},
+      {"scene_camera_key_no_up",
+       {{"s.toml", kAssembly + "\n[[camera.key]]\nt_s = 0.0\nposition_x_nm = 500.0\nup_x = 0.0\nup_y = 0.0\nup_z = 0.0\n"}},
+       "validate " + S, {S + ":\\d+:1: 'camera.key\\[0\\]' has no up direction"}},
+      {"scene_camera_keys_same_time",
+       {{"s.toml", kAssembly + "\n[[camera.key]]\nt_s = 0.5\nposition_x_nm = 500.0\n\n[[camera.key]]\nt_s = 0.5\n"
+                               "position_x_nm = 600.0\n"}},
+       "validate " + S, {S + ":\\d+:\\d+: 'camera.key\\[1\\].t_s' = 0.5 s must come after the key before it"}},
+      {"scene_camera_far_away", {{"s.toml", kAssembly + "\n[[camera.key]]\nt_s = 0.0\nposition_x_nm = 1e300\n"}},
+       "validate " + S, {S + ":\\d+:\\d+: 'camera.key\\[0\\].position_x_nm' = 1e\\+300 is out of range"}},
+      {"scene_bookmark_looks_at_itself",
+       {{"s.toml", kAssembly + "\n[[camera.bookmark]]\nname = \"x\"\nposition_x_nm = 1.0\nposition_y_nm = 0.0\n"
+                               "position_z_nm = 0.0\ntarget_x_nm = 1.0\ntarget_y_nm = 0.0\ntarget_z_nm = 0.0\n"}},
+       "validate " + S, {S + ":\\d+:1: 'camera.bookmark\\[0\\]' \\(\"x\"\\) looks at its own position"}},
+      {"scene_file_is_a_directory", {{"d/x", ""}}, "validate {dir}/d", {"directory|not exist|File does not exist"}},
+      {"scene_file_missing", {}, "validate {dir}/nope.toml", {"nope.toml"}},
+
+      // --- Measured traces, through a scene and through `tubule fit` ---
+      {"trace_missing", {{"s.toml", measured("data/mt3.csv")}}, "validate " + S,
+       {S + ":\\d+:\\d+: 'microtubules.dynamics.trace_csv' = \"data/mt3.csv\": \\S*data/mt3.csv: cannot open"}},
+      {"trace_one_column_header", {{"s.toml", measured("t.csv")}, {"t.csv", "time_s\n0\n1\n"}}, "validate " + S,
+       {"{dir}/t.csv:1:1: the header must be", "{dir}/t.csv:2:1: expected 2 columns"}},
+      {"trace_nan_length", {{"s.toml", measured("t.csv")}, {"t.csv", "time_s,length_um\n0,0.1\n1,nan\n"}},
+       "validate " + S, {"{dir}/t.csv:3:3: length_um must be a number, got 'nan'"}},
+      {"trace_times_decrease", {{"s.toml", measured("t.csv")}, {"t.csv", "time_s,length_um\n0,0.1\n2,0.2\n1,0.3\n"}},
+       "validate " + S, {"{dir}/t.csv:4:1: times must increase"}},
+      {"trace_absurd_length", {{"s.toml", measured("t.csv")}, {"t.csv", "time_s,length_um\n0,0.1\n1,1e300\n"}},
+       "validate " + S, {"{dir}/t.csv:3:3: length_um = 1e\\+300 is out of range"}},
+      {"trace_absurd_time", {{"s.toml", measured("t.csv")}, {"t.csv", "time_s,length_um\n0,0.1\n1e300,1\n"}},
+       "validate " + S, {"{dir}/t.csv:3:1: time_s = 1e\\+300 is out of range"}},
+      {"trace_negative_length", {{"t.csv", "time_s,length_um\n0,-0.1\n"}}, "fit {dir}/t.csv",
+       {"{dir}/t.csv:2:3: length_um = -0.1 is negative"}},
+      {"trace_binary_garbage", {{"t.csv", std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16)}}, "fit {dir}/t.csv",
+       {"{dir}/t.csv:1:1: the header must be"}},
+      {"trace_empty", {{"t.csv", ""}}, "fit {dir}/t.csv", {"{dir}/t.csv:1: the trace has no data rows"}},
+      {"trace_one_column_fit", {{"t.csv", "time_s\n0\n1\n"}}, "fit {dir}/t.csv", {"{dir}/t.csv:2:1: expected 2 columns"}},
+      {"fit_nan_option", {{"t.csv", kTrace}}, "fit {dir}/t.csv --pause-um-per-min nan",
+       {"--pause-um-per-min: nan is not a finite number"}},
+      {"fit_negative_option", {{"t.csv", kTrace}}, "fit {dir}/t.csv --min-excursion-um -1",
+       {"--min-excursion-um: -1 is out of range"}},
+      {"fit_junk_option", {{"t.csv", kTrace}}, "fit {dir}/t.csv --nucleation-um 1x", {"--nucleation-um: '1x' is not a number"}},
+
+      // --- Structures (PDB, mmCIF), through a scene and through `tubule info` ---
+      {"structure_missing", {{"s.toml", with_structure("nope.pdb")}}, "validate " + S,
+       {S + ":\\d+:\\d+: 'molecule.structure' = \"nope.pdb\": file not found"}},
+      {"structure_garbage", {{"s.toml", with_structure("g.pdb")}, {"g.pdb", "this is not a structure\n"}}, "validate " + S,
+       {"{dir}/g.pdb: the structure file has no (models|heavy atoms)"}},
+      {"structure_nan_coordinates", {{"s.toml", with_structure("n.pdb")}, {"n.pdb", two_chain_pdb("nan")}},
+       "validate " + S, {"{dir}/n.pdb: atom 2 \\('CA' of residue GLY 2 in chain A\\) has the coordinates \\(nan"}},
+      {"structure_inf_coordinates", {{"n.pdb", two_chain_pdb("inf")}}, "info {dir}/n.pdb",
+       {"{dir}/n.pdb: atom 2 .* must be a finite number"}},
+      {"structure_chain_missing", {{"s.toml", with_structure("ok.pdb") + "\n"}, {"ok.pdb", two_chain_pdb("9.000")}},
+       "validate " + S + " ", {"ok.pdb"}},  // replaced below: alpha_chain "Z"
+      {"structure_truncated_cif", {{"t.cif", "data_x\nloop_\n_atom_site.group_PDB\n_atom_site.id\n_atom_site.Cartn_x\nATOM 1"}},
+       "info {dir}/t.cif", {"{dir}/t.cif: "}},
+      {"info_missing_file", {}, "info {dir}/nope.pdb", {"{dir}/nope.pdb: structure file not found"}},
+
+      // --- Masks (TIFF stacks) ---
+      {"mask_missing", {{"s.toml", masked("nope.tif")}}, "validate " + S, {S + ":\\d+:\\d+: .*nope.tif"}},
+      {"mask_not_a_tiff", {{"s.toml", masked("m.tif")}, {"m.tif", "GIF89a not a tiff at all"}}, "validate " + S,
+       {S + ":\\d+:\\d+: .*m.tif"}},
+      {"mask_cut_short", {{"s.toml", masked("m.tif")}, {"m.tif", "@cell-mask.tif:3000"}}, "validate " + S,
+       {S + ":\\d+:\\d+: .*cut short"}},
+      {"mask_label_absent", {{"s.toml", masked("m.tif", "label = 5\n")}, {"m.tif", "@cell-mask.tif"}}, "validate " + S,
+       {S + ":\\d+:\\d+: 'cell.compartment.label' = 5: .*no voxel of the mask has the label 5"}},
+
+      // --- The command line: commands, flags and their values ---
+      {"cli_unknown_command", {}, "frobnicate", {"'frobnicate' is not a tubule command"}},
+      {"cli_unknown_command_typo", {}, "rendr -o {dir}/o", {"'rendr' is not a tubule command \\(did you mean 'render'\\?\\)"}},
+      {"cli_threads_negative", {{"s.toml", kAssembly}}, "--threads -1 validate " + S, {"--threads"}},
+      {"render_frames_junk_suffix", {{"s.toml", kAssembly}}, "render " + S + " -o {dir}/o --frames 0:1junk",
+       {"--frames 0:1junk: expected FIRST:LAST"}},
+      {"render_frames_fraction", {{"s.toml", kAssembly}}, "render " + S + " -o {dir}/o --frames 0.5:2",
+       {"--frames 0.5:2: expected FIRST:LAST"}},
+      {"render_frames_reversed", {{"s.toml", kAssembly}}, "render " + S + " -o {dir}/o --frames 5:2",
+       {"--frames 5:2: the scene has frames 0 to 10"}},
+      {"render_frames_beyond", {{"s.toml", kAssembly}}, "render " + S + " -o {dir}/o --frames 0:9999",
+       {"--frames 0:9999: the scene has frames 0 to 10"}},
+      {"render_size_junk_suffix", {{"s.toml", kAssembly}}, "render " + S + " -o {dir}/o --size 64x36junk",
+       {"--size 64x36junk: expected WIDTHxHEIGHT"}},
+      {"render_size_zero", {{"s.toml", kAssembly}}, "render " + S + " -o {dir}/o --size 0x0", {"--size 0x0: expected WIDTHxHEIGHT"}},
+      {"render_size_huge", {{"s.toml", kAssembly}}, "render " + S + " -o {dir}/o --size 100000x100000",
+       {"--size 100000x100000: expected WIDTHxHEIGHT"}},
+      {"render_spp_nan", {{"s.toml", kAssembly}}, "render " + S + " -o {dir}/o --spp nan", {"--spp"}},
+      {"render_spp_zero", {{"s.toml", kAssembly}}, "render " + S + " -o {dir}/o --spp 0", {"--spp"}},
+      {"render_video_is_a_directory", {{"s.toml", kAssembly}, {"v.mp4/keep", ""}},
+       "render " + S + " -o {dir}/o --size 64x36 --video {dir}/v.mp4", {"{dir}/v.mp4: --video: this is a directory"}},
+      {"render_output_is_a_file", {{"s.toml", kAssembly}, {"o", "a file"}}, "render " + S + " -o {dir}/o --size 64x36",
+       {"{dir}/o: -o: this is a file, not a directory"}},
+      {"render_unknown_view", {{"s.toml", kAssembly}}, "render " + S + " -o {dir}/o --view nope",
+       {"--view nope: the scene has no \\[\\[camera.bookmark\\]\\]"}},
+      {"render_bad_structure_makes_no_directory", {{"s.toml", with_structure("g.pdb")}, {"g.pdb", "junk\n"}},
+       "render " + S + " -o {dir}/o --size 64x36", {"{dir}/g.pdb: "}},
+      {"render_bad_highlight", {{"s.toml", kAssembly + "\n[render]\nhighlight = \"pf x\"\n"}},
+       "render " + S + " -o {dir}/o --size 64x36", {"highlight"}},
+      {"export_time_nan", {{"s.toml", kAssembly}}, "export " + S + " --time nan -o {dir}/x.csv",
+       {"--time: nan is not a finite number"}},
+      {"export_time_inf", {{"s.toml", kAssembly}}, "export " + S + " --time inf -o {dir}/x.csv",
+       {"--time: inf is not a finite number"}},
+      {"export_time_negative", {{"s.toml", kAssembly}}, "export " + S + " --time -1 -o {dir}/x.csv", {"--time"}},
+      {"export_frame_beyond", {{"s.toml", kAssembly}}, "export " + S + " --frame 9999 -o {dir}/x.csv",
+       {"--frame 9999 is outside the animation: frames are 0 to 10"}},
+      {"export_frames_junk", {{"s.toml", kAssembly}}, "export " + S + " --format cif --frames 1:2x -o {dir}/x.cif",
+       {"--frames 1:2x: expected FIRST:LAST"}},
+      {"export_protofilaments_junk", {{"s.toml", kTube}}, "export " + S + " --protofilaments 1:x -o {dir}/x.csv",
+       {"--protofilaments 1:x: expected FIRST:LAST"}},
+      {"export_unknown_format", {{"s.toml", kAssembly}}, "export " + S + " --format obj -o {dir}/x.obj", {"--format"}},
+      {"export_to_missing_directory", {{"s.toml", kAssembly}}, "export " + S + " -o {dir}/no/x.csv",
+       {"{dir}/no/x.csv: -o: cannot write: directory '{dir}/no' does not exist"}},
+      {"export_to_a_directory", {{"s.toml", kAssembly}, {"x.csv/keep", ""}}, "export " + S + " -o {dir}/x.csv",
+       {"{dir}/x.csv: -o: this is a directory"}},
+      {"export_selection_keeps_nothing", {{"s.toml", kTube}}, "export " + S + " --microtubule 7 -o {dir}/x.csv",
+       {"the selection keeps no instance"}},
+      {"fibers_time_nan", {{"s.toml", masked("m.tif")}, {"m.tif", "@cell-mask.tif"}}, "fibers " + S + " --time nan -o {dir}/f.csv",
+       {"--time: nan is not a finite number"}},
+      {"fibers_step_zero", {{"s.toml", masked("m.tif")}, {"m.tif", "@cell-mask.tif"}}, "fibers " + S + " --step-nm 0 -o {dir}/f.csv",
+       {"--step-nm: 0 is out of range"}},
+      {"simulate_duration_nan", {}, "simulate --preset rusan2001-interphase --duration-s nan -o {dir}/t.csv",
+       {"--duration-s: nan is not a finite number"}},
+      {"simulate_sample_nan", {}, "simulate --preset rusan2001-interphase --sample-s nan -o {dir}/t.csv",
+       {"--sample-s: nan is not a finite number"}},
+      {"simulate_speed_inf", {}, "simulate --preset rusan2001-interphase --growth-um-per-min inf -o {dir}/t.csv",
+       {"--growth-um-per-min: inf is not a finite number"}},
+      {"simulate_too_many_switches", {},
+       "simulate --preset rusan2001-interphase --catastrophe-per-s 1000 --rescue-per-s 1000 --duration-s 1e7 -o {dir}/t.csv",
+       {"--duration-s 10000000: at these rates .* switches per second"}},
+      {"simulate_svg_to_missing_directory", {}, "simulate --preset rusan2001-interphase -o {dir}/t.csv --svg {dir}/no/t.svg",
+       {"{dir}/no/t.svg: --svg: cannot write: directory '{dir}/no' does not exist"}},
+      {"fibers_csv_too_fine", {{"s.toml", masked("m.tif")}, {"m.tif", "@cell-mask.tif"}},
+       "fibers " + S + " --step-nm 0.1 -o {dir}/f.csv", {}},  // replaced below: a network too long for 0.1 nm
+      {"simulate_unknown_preset", {}, "simulate --preset nope -o {dir}/t.csv", {"--preset 'nope' is not known"}},
+      {"simulate_missing_rates", {}, "simulate --growth-um-per-min 5 -o {dir}/t.csv", {"give --preset NAME, or all four"}},
+      {"lattice_too_many_protofilaments", {}, "lattice --pf 99", {"'lattice.protofilaments' = 99 is not a microtubule"}},
+      {"lattice_nan_length", {}, "lattice --dimer-length-nm nan", {"--dimer-length-nm: nan is not a finite number"}},
+      {"view_size_junk", {{"s.toml", kAssembly}}, "view " + S + " --size 1280x800junk", {"--size 1280x800junk: expected WIDTHxHEIGHT"}},
+      {"view_time_nan", {{"s.toml", kAssembly}}, "view " + S + " --time nan", {"--time: nan is not a finite number"}},
+  };
+  for (BadInput& b : c) {
+    if (b.name == "fibers_csv_too_fine") {
+      std::string scene = masked("m.tif");
+      scene.replace(scene.find("count = 3"), 9, "count = 100000");
+      b.files[0].second = scene;
+      b.expect = {"--step-nm 0.1: .* um of fibers sampled every 0.1 nm make a CSV of about \\d+ GiB"};
+    }
+    if (b.name == "structure_chain_missing") {
+      std::string scene = with_structure("ok.pdb");
+      scene.replace(scene.find("alpha_chain = \"A\""), 17, "alpha_chain = \"Z\"");
+      b.files[0].second = scene;
+      b.expect = {"{dir}/ok.pdb: .*chain 'Z' for alpha.* is not in this file; its chains are: A, B"};
+    }
+  }
+  return c;
+}
+
+// The content of a case's file: literal, or "@NAME[:BYTES]" for tests/data/NAME (its first BYTES).
+std::string content_of(const std::string& spec) {
+  if (spec.empty() || spec.front() != '@') return spec;
+  std::string name = spec.substr(1);
+  std::size_t cut = std::string::npos;
+  if (auto colon = name.find(':'); colon != std::string::npos) {
+    cut = std::stoul(name.substr(colon + 1));
+    name = name.substr(0, colon);
+  }
+  std::string s = read_file(test::source_dir() / "tests" / "data" / name);
+  return cut == std::string::npos ? s : s.substr(0, cut);
+}
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
+  return s;
+}
+
+std::string regex_escape(const std::string& s) {
+  std::string out;
+  for (char ch : s) {
+    if (std::string_view("\\^$.|?*+()[]{}").find(ch) != std::string_view::npos) out += '\\';
+    out += ch;
+  }
+  return out;
+}
+
+std::set<std::string> files_under(const fs::path& dir) {
+  std::set<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    out.insert(fs::relative(e.path(), dir).string() + (e.is_directory() ? "/" : ""));
+  return out;
+}
+
+void PrintTo(const BadInput& b, std::ostream* os) { *os << b.name; }
+
+class BadInputCatalogue : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(BadInputCatalogue, FailsCleanlyNamingWhereTheProblemIs) {
+  const BadInput& b = GetParam();
+  const fs::path dir = fs::temp_directory_path() / ("tubule_bad_input_" + b.name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (const auto& [name, spec] : b.files) {
+    fs::create_directories((dir / name).parent_path());
+    if (name.ends_with("/keep")) continue;  // the directory itself is the input
+    std::ofstream(dir / name, std::ios::binary) << content_of(spec);
+  }
+  const std::set<std::string> before = files_under(dir);
+  const std::string args = replace_all(b.args, "{dir}", dir.string());
+  // A hang is a failure too: the case is killed after two minutes (status 137).
+  test::RunResult r = test::run_tubule(args, "TUBULE_DATA_DIR=/nonexistent timeout -s KILL 120");
+  SCOPED_TRACE("tubule " + args + "\n" + r.output.substr(0, 4000));
+  EXPECT_TRUE(r.status == 1 || (r.status >= 100 && r.status <= 114))
+      << "exit status " << r.status << ": bad input exits 1 (or CLI11's 100-114 for the command line); 2 is an "
+      << "internal error, 124/137 a time-out, 128 + N a signal";
+  for (const std::string& e : b.expect) {
+    const std::string pattern = replace_all(e, "{dir}", regex_escape(dir.string()));
+    EXPECT_TRUE(std::regex_search(r.output, std::regex(pattern))) << "expected to find /" << pattern << "/";
+  }
+  for (const char* internal : {"check failed", "bad_alloc", "std::", "terminate called", "Sanitizer", "runtime error:",
+                               "Segmentation", "_M_"})
+    EXPECT_EQ(r.output.find(internal), std::string::npos) << "an internal message reached the user: " << internal;
+  EXPECT_EQ(files_under(dir), before) << "the failed command left files behind";
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, BadInputCatalogue, ::testing::ValuesIn(catalogue()),
+                         [](const ::testing::TestParamInfo<BadInput>& c) { return c.param.name; });
+
+TEST(BadInputCatalogue, HoldsAtLeastSixtyCasesOverEveryReaderAndSubcommand) {
+  const auto c = catalogue();
+  EXPECT_GE(c.size(), 60u);
+  std::set<std::string> names;
+  for (const BadInput& b : c) EXPECT_TRUE(names.insert(b.name).second) << "two cases are named " << b.name;
+  for (const char* command : {"validate ", "render ", "export ", "fibers ", "simulate ", "fit ", "info ", "lattice ", "view "}) {
+    bool any = false;
+    for (const BadInput& b : c) any = any || b.args.find(command) != std::string::npos;
+    EXPECT_TRUE(any) << "no case for " << command;
+  }
+}
+
+// --- Interruption: what `timeout`, SLURM, systemd and Ctrl-C send ---
+
+// A process whose temporary file is registered, ended by each signal in turn: the file is gone and the
+// process still ends by that signal (its exit status says so).
+TEST(Interruption, ASignalRemovesTheTemporaryFilesInFlight) {
+  for (int sig : {SIGTERM, SIGINT, SIGHUP}) {
+    const fs::path tmp = fs::temp_directory_path() / fmt::format(".tubule_signal_{}.tmp-x", sig);
+    pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      install_temporary_file_cleanup();
+      std::ofstream(tmp) << "half written";
+      TemporaryFileGuard guard(tmp);
+      std::raise(sig);
+      _exit(0);  // not reached
+    }
+    int status = 0;
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "signal " << sig << ", status " << status;
+    EXPECT_FALSE(fs::exists(tmp)) << "signal " << sig;
+    fs::remove(tmp);
+  }
+}
+
+// A temporary file of a process that no longer runs (SIGKILL leaves it) is swept by the next write of
+// the same target; one of a running process is left to it.
+TEST(Interruption, TheNextWriteSweepsTemporariesOfDeadProcesses) {
+  const fs::path dir = fs::temp_directory_path() / "tubule_sweep";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  pid_t dead = fork();
+  if (dead == 0) _exit(0);
+  waitpid(dead, nullptr, 0);
+  const fs::path stale = dir / fmt::format(".out.csv.tmp-{}", dead);
+  const fs::path running = dir / fmt::format(".out.csv.tmp-{}", getppid());
+  const fs::path other = dir / fmt::format(".other.csv.tmp-{}", dead);
+  for (const fs::path& p : {stale, running, other}) std::ofstream(p) << "left behind";
+  write_file_atomically(dir / "out.csv", "a,b\n");
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(running));
+  EXPECT_TRUE(fs::exists(other));  // another target's: swept when that one is written
+  EXPECT_EQ(read_file(dir / "out.csv"), "a,b\n");
+  fs::remove_all(dir);
+}
+
+// `tubule export` of a large mmCIF, sent SIGTERM while it writes: no temporary file is left, and no
+// file under the final name; the process ends by SIGTERM.
+TEST(Interruption, SigtermDuringAnExportLeavesNothingBehind) {
+  const fs::path dir = fs::temp_directory_path() / "tubule_sigterm_export";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path pdb = fs::absolute(test::data_file("1tub.pdb"));
+  if (!fs::exists(pdb)) GTEST_SKIP() << pdb << " is not there";
+  const std::string out = (dir / "big.cif").string();
+  const std::string scene = (dir / "tube.toml").string();
+  // 1,570 monomers of 1TUB's atoms: 5.3 million atoms, 400 MB, 7 s to write on the development machine.
+  std::ofstream(scene) << kTube.substr(0, kTube.find("fiber_length_um")) << "fiber_length_um = 0.5\n\n[molecule]\n"
+                       << "structure = \"" << pdb.string() << "\"\n";
+  std::vector<std::string> args = {test::tubule_binary(), "-q", "export", scene, "--format", "cif", "--atoms", "-o", out};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ), 0);
+  auto temporary = [&] {
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().filename().string().starts_with(".big.cif.tmp-")) return true;
+    return false;
+  };
+  bool seen = false;
+  for (int k = 0; k < 6000 && !seen; ++k) {  // up to 60 s for the export to start writing
+    seen = temporary();
+    if (!seen) {
+      if (waitpid(pid, nullptr, WNOHANG) == pid) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  ASSERT_TRUE(seen) << "the export finished or failed before it was seen writing: make it larger";
+  kill(pid, SIGTERM);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << "status " << status;
+  EXPECT_FALSE(temporary()) << "the temporary file was left behind";
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1) << "only the scene is left";
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace tubule
