@@ -113,8 +113,9 @@ TEST(CapScenes, SimulateThenFitFromTheCommandLine) {
   ASSERT_EQ(f.status, 0) << f.output;
   EXPECT_NE(f.output.find("\"catastrophe_per_s\": 0.04"), std::string::npos) << f.output;  // 0.05 within 15%
   RunResult bad = run("simulate --growth-um-per-min 6 --shrink-um-per-min 18 --catastrophe-per-s -1 --rescue-per-s 0.1");
-  EXPECT_EQ(bad.status, 1);
-  EXPECT_NE(bad.output.find("--catastrophe-per-s = -1 must be >= 0"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.status, 0);  // CLI11's ValidationError: the option's own range
+  EXPECT_NE(bad.output.find("--catastrophe-per-s: -1 is out of range: allowed 0 to 1000"), std::string::npos)
+      << bad.output;
   RunResult none = run("simulate --duration-s 10");
   EXPECT_EQ(none.status, 1);
   EXPECT_NE(none.output.find("give --preset NAME"), std::string::npos);

@@ -13,7 +13,9 @@
 
 namespace tubule {
 
-constexpr double kMaxCoordinateA = 1e5;  // 10 um: far beyond any molecule's, within float precision
+// 1 cm, the most a PDB coordinate field holds: beyond any molecule's, and beyond a long microtubule's
+// pseudo-atoms as tubule exports them (structure_writer.cpp), which `tubule info` reads too.
+constexpr double kMaxCoordinateA = 1e8;
 
 std::size_t StructureChain::polymer_atom_count() const {
   return static_cast<std::size_t>(std::count_if(atoms.begin(), atoms.end(),
@@ -67,8 +69,7 @@ Structure read_structure(const std::filesystem::path& path) {
           if (!altloc) altloc = a.altloc;
           if (a.altloc != altloc) continue;
         }
-        // gemmi reads "nan" and "inf" as coordinates; a molecule spans at most a few hundred Angstrom,
-        // so coordinates beyond kMaxCoordinateA are a broken file, not a structure.
+        // gemmi reads "nan" and "inf" as coordinates: a broken file, not a structure.
         for (double x : {a.pos.x, a.pos.y, a.pos.z})
           if (!std::isfinite(x) || std::abs(x) > kMaxCoordinateA)
             throw InputError({path.string()},
