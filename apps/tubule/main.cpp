@@ -68,7 +68,9 @@ int main(int argc, char** argv) {
     for (const auto& d : e.diagnostics()) fmt::print(stderr, "error: {}\n", d.to_string());
     return 1;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
+    // Bad input is an InputError; anything else is tubule's own fault (docs/architecture.md).
+    fmt::print(stderr, "error: internal error, a bug in tubule (please report it with the command and its input): {}\n",
+               e.what());
     return 2;
   }
   return 0;
