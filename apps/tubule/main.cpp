@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
       "microtubules down to single tubulin molecules (Klein et al., IEEE TVCG 2020, and beyond).\n"
       "Scenes are TOML files; see docs/scene-format.md or `tubule schema`."};
   app.require_subcommand(1);
+  // A malformed command line reads like every other error: "error: --time: nan is not a finite number".
+  app.failure_message([](const CLI::App* a, const CLI::Error& e) { return "error: " + CLI::FailureMessage::simple(a, e); });
   app.fallthrough();  // global options such as --threads may follow the subcommand
   tubule::cli::GlobalOptions global;
   app.add_option("--threads", global.threads, "worker threads (0 = all cores); results do not depend on it")
