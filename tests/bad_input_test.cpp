@@ -43,6 +43,12 @@ std::string read_file(const fs::path& p) {
   return ss.str();
 }
 
+// A string literal's bytes, NULs included (not its terminator).
+template <std::size_t N>
+std::string bytes(const char (&literal)[N]) {
+  return std::string(literal, N - 1);
+}
+
 std::string repeat(const std::string& s, int n) {
   std::string out;
   out.reserve(s.size() * static_cast<std::size_t>(n));
@@ -106,7 +112,7 @@ std::vector<BadInput> catalogue() {
       {"toml_deep_inline_tables", {{"s.toml", "x = " + repeat("{a=", 50000) + "1" + repeat("}", 50000) + "\n"}},
        "validate " + S, {S + ":1:\\d+: the TOML nests more than 100 levels"}},
       {"toml_unterminated_string", {{"s.toml", "[scene]\nfps = \"30\n"}}, "validate " + S, {S + ":2:\\d+: TOML syntax error"}},
-      {"toml_binary_garbage", {{"s.toml", std::string("\x7f" "ELF\x02\x01\x01\0\0\0\xff\xfe", 14)}}, "validate " + S,
+      {"toml_binary_garbage", {{"s.toml", bytes("\x7f" "ELF\x02\x01\x01\0\0\0\xff\xfe")}}, "validate " + S,
        {S + ":1:\\d+: TOML syntax error"}},
       {"toml_invalid_utf8", {{"s.toml", "[scene]\nname = \"\xc3\x28\"\n"}}, "validate " + S, {S + ":2:\\d+: TOML syntax error"}},
       {"scene_empty_file", {{"s.toml", ""}}, "validate " + S, {S + ":1:1: the scene has nothing to animate"}},
@@ -177,7 +183,7 @@ std::vector<BadInput> catalogue() {
        "validate " + S, {"{dir}/t.csv:3:1: time_s = 1e\\+300 is out of range"}},
       {"trace_negative_length", {{"t.csv", "time_s,length_um\n0,-0.1\n"}}, "fit {dir}/t.csv",
        {"{dir}/t.csv:2:3: length_um = -0.1 is negative"}},
-      {"trace_binary_garbage", {{"t.csv", std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16)}}, "fit {dir}/t.csv",
+      {"trace_binary_garbage", {{"t.csv", bytes("\x89PNG\r\n\x1a\n\0\0\0\rIHDR")}}, "fit {dir}/t.csv",
        {"{dir}/t.csv:1:1: the header must be"}},
       {"trace_empty", {{"t.csv", ""}}, "fit {dir}/t.csv", {"{dir}/t.csv:1: the trace has no data rows"}},
       {"trace_one_column_fit", {{"t.csv", "time_s\n0\n1\n"}}, "fit {dir}/t.csv", {"{dir}/t.csv:2:1: expected 2 columns"}},

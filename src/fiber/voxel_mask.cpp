@@ -92,6 +92,8 @@ void binarise(const std::filesystem::path& path, const std::vector<std::uint32_t
 // A mask larger than this (1024^3 voxels) is refused before a page of it is read: its values take 5
 // bytes a voxel while reading, and a cell needs far fewer (512 x 512 x 100 at 0.1-0.5 um).
 constexpr std::uint64_t kMaxMaskVoxels = std::uint64_t{1} << 30;
+// Deflate's limit is 1032:1 and LZW's a few thousand to one on uniform data; twice LZW's is room enough.
+constexpr double kMaxCompressionRatio = 8192.0;
 
 // Pixel x of a row of `bits`-bit samples (1, 8, 16 or 32; libtiff gives them in this machine's order).
 std::uint32_t sample_at(const unsigned char* row, std::uint32_t x, std::uint16_t bits) {
@@ -152,6 +154,7 @@ VoxelMask read_mask_tiff(const std::filesystem::path& path, std::uint32_t label)
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw InputError({path.string()}, "cannot open the mask file (does it exist, and is it a file?)");
+  const std::uintmax_t file_bytes = std::filesystem::file_size(path, ec);
   TiffFile f(path, "r");
   if (!f.tif)
     throw InputError({path.string()}, fmt::format("cannot read the mask as TIFF{}",
@@ -187,6 +190,14 @@ VoxelMask read_mask_tiff(const std::filesystem::path& path, std::uint32_t label)
       throw InputError({path.string()}, fmt::format("the mask has more than {} voxels by page {} ({} x {} pixels a "
                                                     "page): downsample it (a voxel of 0.1-1 um is plenty for a cell)",
                                                     kMaxMaskVoxels, page, w, h));
+    // A page's pixels against the size of the whole file: the compressions masks are written with
+    // (PackBits, LZW, Deflate) pack at most about a thousand to one, so a header that claims far more is a
+    // broken file, and is refused before gigabytes are allocated for it (found by fuzz_mask).
+    if (const double page_bytes = static_cast<double>(w) * h * bits / 8.0;
+        page_bytes > kMaxCompressionRatio * static_cast<double>(file_bytes))
+      throw InputError({path.string()}, fmt::format("page {} of the mask claims {} x {} pixels of {} bits ({:.3g} MB), "
+                                                    "but the whole file is {} bytes: the file is broken",
+                                                    page, w, h, bits, page_bytes / 1e6, file_bytes));
     const std::size_t plane = values.size();
     values.resize(static_cast<std::size_t>(voxels));
     read_page(f, path, page, w, h, bits, values.data() + plane);
