@@ -279,8 +279,10 @@ std::vector<BadInput> catalogue() {
        {"--duration-s 10000000: at these rates .* switches per second"}},
       {"simulate_svg_to_missing_directory", {}, "simulate --preset rusan2001-interphase -o {dir}/t.csv --svg {dir}/no/t.svg",
        {"{dir}/no/t.svg: --svg: cannot write: directory '{dir}/no' does not exist"}},
-      {"fibers_csv_too_fine", {{"s.toml", masked("m.tif")}, {"m.tif", "@cell-mask.tif"}},
-       "fibers " + S + " --step-nm 0.1 -o {dir}/f.csv", {}},  // replaced below: a network too long for 0.1 nm
+      // 1,000 fibers of 100 um (the default cell): 60 GiB of CSV at 0.1 nm, more than any machine of ours
+      {"fibers_csv_too_fine", {{"s.toml", "[scene]\nduration_s = 1.0\n[fibers]\ncount = 1000\nmax_length_um = 100.0\n"}},
+       "fibers " + S + " --step-nm 0.1 -o {dir}/f.csv",
+       {"--step-nm 0.1: .* um of fibers sampled every 0.1 nm make a CSV of about \\d+ GiB"}},
       {"simulate_unknown_preset", {}, "simulate --preset nope -o {dir}/t.csv", {"--preset 'nope' is not known"}},
       {"simulate_missing_rates", {}, "simulate --growth-um-per-min 5 -o {dir}/t.csv", {"give --preset NAME, or all four"}},
       {"lattice_too_many_protofilaments", {}, "lattice --pf 99", {"'lattice.protofilaments' = 99 is not a microtubule"}},
@@ -289,12 +291,6 @@ std::vector<BadInput> catalogue() {
       {"view_time_nan", {{"s.toml", kAssembly}}, "view " + S + " --time nan", {"--time: nan is not a finite number"}},
   };
   for (BadInput& b : c) {
-    if (b.name == "fibers_csv_too_fine") {
-      std::string scene = masked("m.tif");
-      scene.replace(scene.find("count = 3"), 9, "count = 100000");
-      b.files[0].second = scene;
-      b.expect = {"--step-nm 0.1: .* um of fibers sampled every 0.1 nm make a CSV of about \\d+ GiB"};
-    }
     if (b.name == "structure_chain_missing") {
       std::string scene = with_structure("ok.pdb");
       scene.replace(scene.find("alpha_chain = \"A\""), 17, "alpha_chain = \"Z\"");
