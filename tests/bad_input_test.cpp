@@ -206,6 +206,11 @@ std::vector<BadInput> catalogue() {
        "validate " + S + " ", {"ok.pdb"}},  // replaced below: alpha_chain "Z"
       {"structure_truncated_cif", {{"t.cif", "data_x\nloop_\n_atom_site.group_PDB\n_atom_site.id\n_atom_site.Cartn_x\nATOM 1"}},
        "info {dir}/t.cif", {"{dir}/t.cif: "}},
+      {"info_chain_missing", {{"ok.pdb", two_chain_pdb("9.000")}}, "info {dir}/ok.pdb --alpha Z --beta B",
+       {"{dir}/ok.pdb: --alpha Z: the file has no chain 'Z'; its chains are A, B"}},
+      {"info_same_chain_twice", {{"ok.pdb", two_chain_pdb("9.000")}}, "info {dir}/ok.pdb --alpha A --beta A",
+       {"{dir}/ok.pdb: --alpha and --beta are both chain 'A'"}},
+      {"schema_unknown_option", {}, "schema --bogus", {"error: The following argument was not expected: --bogus"}},
       {"info_missing_file", {}, "info {dir}/nope.pdb", {"{dir}/nope.pdb: structure file not found"}},
 
       // --- Masks (TIFF stacks) ---
@@ -376,7 +381,8 @@ TEST(BadInputCatalogue, HoldsAtLeastSixtyCasesOverEveryReaderAndSubcommand) {
   EXPECT_GE(c.size(), 60u);
   std::set<std::string> names;
   for (const BadInput& b : c) EXPECT_TRUE(names.insert(b.name).second) << "two cases are named " << b.name;
-  for (const char* command : {"validate ", "render ", "export ", "fibers ", "simulate ", "fit ", "info ", "lattice ", "view "}) {
+  for (const char* command :
+       {"validate ", "render ", "export ", "fibers ", "simulate ", "fit ", "info ", "lattice ", "view ", "schema "}) {
     bool any = false;
     for (const BadInput& b : c) any = any || b.args.find(command) != std::string::npos;
     EXPECT_TRUE(any) << "no case for " << command;

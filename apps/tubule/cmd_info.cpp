@@ -2,11 +2,14 @@
 // alpha and beta chains, the aligned tubulin templates and their levels of detail. Without a file it
 // describes the built-in coarse tubulin.
 #include "commands.h"
+#include "core/error.h"
 #include "molecule/tubulin.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <memory>
+#include <tuple>
 
 namespace tubule::cli {
 namespace {
@@ -33,15 +36,24 @@ void add_info_command(CLI::App& app, GlobalOptions& /*global*/) {
               "tubulin templates aligned from its alpha and beta chains. Without FILE: the built-in tubulin.\n"
               "Example: tubule info ../shared/data/1tub.pdb --alpha A --beta B");
   cmd->add_option("file", opts->file, "structure file (.pdb, .cif, optionally .gz)");
-  cmd->add_option("--alpha", opts->alpha, "chain id of alpha-tubulin (for the aligned templates)");
-  cmd->add_option("--beta", opts->beta, "chain id of beta-tubulin");
-  cmd->callback([opts] {
+  CLI::Option* alpha = cmd->add_option("--alpha", opts->alpha, "chain id of alpha-tubulin (for the aligned templates)");
+  CLI::Option* beta = cmd->add_option("--beta", opts->beta, "chain id of beta-tubulin");
+  cmd->callback([opts, alpha, beta] {
     if (opts->file.empty()) {
       fmt::print("built-in coarse tubulin (no file needed)\n");
       for (const auto& t : builtin_tubulin()) print_template(t);
       return;
     }
     Structure s = read_structure(opts->file);
+    // A chain asked for by name must be there (the defaults, A and B, may be absent: then no alignment).
+    for (const auto& [flag, option, chain] : {std::tuple{"--alpha", alpha, &opts->alpha}, {"--beta", beta, &opts->beta}})
+      if (option->count() > 0 && !s.find_chain(*chain))
+        throw InputError({s.path}, fmt::format("{} {}: the file has no chain '{}'; its chains are {}", flag, *chain,
+                                               *chain, fmt::join(s.chain_names(), ", ")));
+    if ((alpha->count() > 0 || beta->count() > 0) && opts->alpha == opts->beta)
+      throw InputError({s.path}, fmt::format("--alpha and --beta are both chain '{}': alpha and beta tubulin are two "
+                                             "chains",
+                                             opts->alpha));
     std::size_t residues = 0, atoms = 0, polymer_atoms = 0;
     fmt::print("{}: {} chain{}\n", s.path, s.chains.size(), s.chains.size() == 1 ? "" : "s");
     for (const auto& c : s.chains) {
