@@ -111,9 +111,18 @@ std::vector<BadInput> catalogue() {
        {S + ":1:\\d+: the TOML nests more than 100 levels"}},
       {"toml_deep_inline_tables", {{"s.toml", "x = " + repeat("{a=", 50000) + "1" + repeat("}", 50000) + "\n"}},
        "validate " + S, {S + ":1:\\d+: the TOML nests more than 100 levels"}},
+      // toml++ 3.3 reaches undefined behaviour on such characters where it tests for whitespace
+      {"toml_non_ascii_outside_strings", {{"s.toml", "\xc2\xa1"}}, "validate " + S,
+       {S + ":1:1: a character outside ASCII outside a string or a comment"}},
+      {"toml_non_ascii_after_value", {{"s.toml", "[scene]\nfps = 30\xc2\xb5\n"}}, "validate " + S,
+       {S + ":2:9: a character outside ASCII outside a string or a comment"}},
+      {"toml_non_ascii_quoted_key", {{"s.toml", "[scene]\n\"f\xc2\xb5s\" = 30\n"}}, "validate " + S,
+       {S + ":2:3: a key holds a character outside ASCII"}},
+      {"toml_non_ascii_after_backslash", {{"s.toml", "[scene]\nname = \"\"\"a \\\n  \xc3\xa9\"\"\"\n"}}, "validate " + S,
+       {S + ":3:3: a character outside ASCII right after a backslash"}},
       {"toml_unterminated_string", {{"s.toml", "[scene]\nfps = \"30\n"}}, "validate " + S, {S + ":2:\\d+: TOML syntax error"}},
       {"toml_binary_garbage", {{"s.toml", bytes("\x7f" "ELF\x02\x01\x01\0\0\0\xff\xfe")}}, "validate " + S,
-       {S + ":1:\\d+: TOML syntax error"}},
+       {S + ":1:\\d+: (TOML syntax error|a character outside ASCII)"}},
       {"toml_invalid_utf8", {{"s.toml", "[scene]\nname = \"\xc3\x28\"\n"}}, "validate " + S, {S + ":2:\\d+: TOML syntax error"}},
       {"scene_empty_file", {{"s.toml", ""}}, "validate " + S, {S + ":1:1: the scene has nothing to animate"}},
       {"scene_unknown_key", {{"s.toml", "[scene]\nfsp = 30\n" + kAssembly.substr(kAssembly.find("duration_s"))}}, "validate " + S,
@@ -387,6 +396,16 @@ TEST(BadInputCatalogue, HoldsAtLeastSixtyCasesOverEveryReaderAndSubcommand) {
     for (const BadInput& b : c) any = any || b.args.find(command) != std::string::npos;
     EXPECT_TRUE(any) << "no case for " << command;
   }
+}
+
+// What the checks before parsing must not refuse: characters outside ASCII in strings and comments
+// (units, names), a byte order mark, quotes and backslashes inside strings.
+TEST(BadInputCatalogue, NonAsciiTextInStringsAndCommentsStillReads) {
+  const std::string scene = "\xEF\xBB\xBF# 10 \xc2\xb5m, Chr\xc3\xa9tien & Wade\n" + kAssembly +
+                            "\n[[camera.bookmark]]  # \xc2\xb0\nname = \"aster, 10 \xc2\xb5m \\\"quoted\\\" \xe2\x80\x94 \xc2\xa1\"\n"
+                            "position_x_nm = 500.0\n\n[[camera.bookmark]]\nname = \"\"\"a long \\\n  name, \xc2\xb0" "C\"\"\"\n"
+                            "position_x_nm = 600.0\n";
+  EXPECT_EQ(test::scene_errors(scene), "");
 }
 
 // --- Interruption: what `timeout`, SLURM, systemd and Ctrl-C send ---

@@ -315,15 +315,21 @@ class Reader {
   std::vector<std::string> known_;
 };
 
-// toml++ 3.3 parses nested arrays and inline tables recursively and keeps dotted keys and table headers
-// as nested tables that it destroys recursively: a file nesting tens of thousands of levels overflows the
-// stack (3.4 added depth limits). So the text is scanned first for how deep it nests, counting each open
-// array or inline table and each dot of a key (outside strings and comments); a scene nests a few levels.
+// What toml++ 3.3 (Debian 12's) cannot be given, found before it parses (a scene is never any of it):
+//  - Nesting: it parses nested arrays and inline tables recursively and keeps dotted keys and table
+//    headers as nested tables that it destroys recursively, so a file nesting tens of thousands of levels
+//    overflows the stack (3.4 added depth limits). Each open array or inline table counts a level, and so
+//    does each dot of a key; more than kMaxNesting is refused.
+//  - Non-ASCII characters where it asks whether they are whitespace: its is_non_ascii_horizontal_whitespace
+//    reaches TOML_UNREACHABLE (undefined behaviour) for U+00A1-U+0499, U+2C5E-U+3057 and U+FB26-U+FEFE
+//    (fuzz_scene found it). It asks outside strings and comments (where TOML allows no non-ASCII
+//    character anyway), inside quoted keys, and in multi-line basic strings after a backslash. Those
+//    places are refused; strings and comments otherwise keep any character ("10 µm", "Chrétien").
 constexpr int kMaxNesting = 100;
 
-std::optional<Diagnostic> nesting_too_deep(std::string_view text, const std::string& file) {
+std::optional<Diagnostic> toml_precheck(std::string_view text, const std::string& file) {
   struct Open {
-    char kind;  // '[' array, '{' inline table
+    char kind;     // '[' array, '{' inline table
     int key_dots;  // the dots of the key whose value it is
   };
   std::vector<Open> open;
@@ -332,7 +338,12 @@ std::optional<Diagnostic> nesting_too_deep(std::string_view text, const std::str
   bool in_key = true, in_header = false, line_start = true;
   int line = 1;
   std::size_t line_begin = 0;
-  for (std::size_t i = 0; i < text.size(); ++i) {
+  auto at = [&](std::size_t i, std::string message) {
+    return Diagnostic{{file, line, static_cast<int>(i - line_begin) + 1}, std::move(message)};
+  };
+  auto non_ascii = [](char ch) { return static_cast<unsigned char>(ch) >= 0x80; };
+  const std::size_t start = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;  // a UTF-8 byte order mark
+  for (std::size_t i = start; i < text.size(); ++i) {
     const char c = text[i];
     if (c == '\n') {
       ++line, line_begin = i + 1;
@@ -343,20 +354,38 @@ std::optional<Diagnostic> nesting_too_deep(std::string_view text, const std::str
       while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
       continue;
     }
-    if (c == '"' || c == '\'') {  // a string: skipped (multi-line ones may hold newlines)
-      const bool multi = text.substr(i, 3) == std::string_view(c == '"' ? "\"\"\"" : "'''");
-      std::size_t j = i + (multi ? 3 : 1);
+    if (c == '"' || c == '\'') {  // a string, skipped (a multi-line one may hold newlines)
+      const std::string_view triple = c == '"' ? "\"\"\"" : "'''";
+      const std::string_view quote = text.substr(i, 3) == triple ? triple : text.substr(i, 1);
+      const bool multi = quote.size() == 3;
+      std::size_t j = i + quote.size();
       for (; j < text.size(); ++j) {
+        if (in_key && non_ascii(text[j]))
+          return at(j, "a key holds a character outside ASCII: scene keys are plain ASCII words");
         if (c == '"' && text[j] == '\\') {
-          ++j;
+          if (!multi) {
+            ++j;
+            continue;
+          }
+          // After a backslash, toml++ asks whether the next character, and after a line-ending backslash
+          // the first one past the blank space, is whitespace.
+          std::size_t k = j + 1;
+          while (k < text.size() && (text[k] == ' ' || text[k] == '\t' || text[k] == '\r' || text[k] == '\n')) {
+            if (text[k] == '\n') ++line, line_begin = k + 1;
+            ++k;
+          }
+          if (k < text.size() && non_ascii(text[k]))
+            return at(k, "a character outside ASCII right after a backslash (or a line-ending backslash) in a "
+                         "multi-line string: put a plain character there, or write it as \\uXXXX");
+          j = k == j + 1 ? k : k - 1;  // the escaped character is skipped; so is the blank space
           continue;
         }
         if (text[j] == '\n') {
           if (!multi) break;  // an unterminated string: the parser reports it
           ++line, line_begin = j + 1;
         }
-        if (text[j] == c && (!multi || text.substr(j, 3) == text.substr(i, 3))) {
-          j += multi ? 2 : 0;
+        if (text.substr(j, quote.size()) == quote) {
+          j += quote.size() - 1;
           break;
         }
       }
@@ -365,6 +394,9 @@ std::optional<Diagnostic> nesting_too_deep(std::string_view text, const std::str
       continue;
     }
     if (c == ' ' || c == '\t' || c == '\r') continue;
+    if (non_ascii(c))
+      return at(i, "a character outside ASCII outside a string or a comment: TOML allows such characters only "
+                   "inside quotes or after #");
     const bool at_line_start = line_start;
     line_start = false;
     int depth = 0;
@@ -395,10 +427,9 @@ std::optional<Diagnostic> nesting_too_deep(std::string_view text, const std::str
       in_key = true, dots = 0;
     }
     if (depth > kMaxNesting)
-      return Diagnostic{{file, line, static_cast<int>(i - line_begin) + 1},
-                        fmt::format("the TOML nests more than {} levels deep here (tables, dotted keys, arrays or inline "
-                                    "tables inside one another): a scene nests a few levels, so this is not a scene",
-                                    kMaxNesting)};
+      return at(i, fmt::format("the TOML nests more than {} levels deep here (tables, dotted keys, arrays or inline "
+                               "tables inside one another): a scene nests a few levels, so this is not a scene",
+                               kMaxNesting));
   }
   return std::nullopt;
 }
@@ -409,7 +440,7 @@ SceneReadResult read_scene_string(std::string_view text, std::string_view source
   SceneLocations locs;
   locs.file = std::string(source_name);
   toml::table root;
-  if (auto deep = nesting_too_deep(text, locs.file)) throw InputError({*deep});
+  if (auto hazard = toml_precheck(text, locs.file)) throw InputError({*hazard});
   try {
     root = toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {
