@@ -54,7 +54,8 @@ for t in "${targets[@]}"; do
   shopt -s nullglob
   for f in fuzz/regressions/$t/*; do
     [ -f "$f" ] || continue
-    if ! "$bin" "${flags[@]}" "$f" >"$build/logs/$t.replay.log" 2>&1; then
+    # no -max_len here: libFuzzer would cut a longer reproducer (the deep-nesting ones are ~80 KB)
+    if ! "$bin" "${common[@]}" "$f" >"$build/logs/$t.replay.log" 2>&1; then
       echo "fuzz: $t: REGRESSION $f fails again (log: $build/logs/$t.replay.log):" >&2
       grep -E "ERROR:|runtime error:|==fuzz finding==|terminate called|what\(\)" "$build/logs/$t.replay.log" | head -5 >&2
       cp "$build/logs/$t.replay.log" "$build/logs/$t.replay.$(basename "$f").log"
