@@ -59,8 +59,9 @@ fuzz-build: deps $(BUILD_FUZZ)/build.ninja
 fuzz: fuzz-build
 	BUILD_FUZZ=$(BUILD_FUZZ) fuzz/run.sh $(FUZZ_SECONDS)
 
+# A fixed seed: CI meets the same inputs on every run, so a red smoke is a change's doing, not a draw's.
 fuzz-smoke: fuzz-build
-	BUILD_FUZZ=$(BUILD_FUZZ) fuzz/run.sh $(FUZZ_SMOKE_SECONDS)
+	BUILD_FUZZ=$(BUILD_FUZZ) FUZZ_FLAGS="-seed=1 $(FUZZ_FLAGS)" fuzz/run.sh $(FUZZ_SMOKE_SECONDS)
 
 clean:
 	rm -rf $(BUILD) $(BUILD_ASAN) $(BUILD_FUZZ) out
