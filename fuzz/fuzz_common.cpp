@@ -1,6 +1,8 @@
 #include "fuzz_common.h"
 
 #include <unistd.h>
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -19,11 +21,24 @@ std::filesystem::path scratch_dir() {
   return base / ("tubule-fuzz-" + std::to_string(::getpid()));
 }
 
+// A process that crashes (the point of fuzzing) runs no destructors: the scratch directories of
+// processes that are gone are removed when the next one starts.
+void sweep_stale(const std::filesystem::path& base) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(base, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("tubule-fuzz-", 0) != 0) continue;
+    const long pid = std::strtol(name.c_str() + 12, nullptr, 10);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) std::filesystem::remove_all(e.path(), ec);
+  }
+}
+
 struct Scratch {
   std::filesystem::path dir = scratch_dir();
   std::map<std::string, std::filesystem::path> files;
   Scratch() {
     std::error_code ec;
+    sweep_stale(dir.parent_path());
     std::filesystem::create_directories(dir, ec);
     if (ec) fail("cannot create the scratch directory " + dir.string() + ": " + ec.message());
   }
