@@ -116,6 +116,8 @@ std::vector<BadInput> catalogue() {
        {S + ":1:1: a character outside ASCII outside a string or a comment"}},
       {"toml_non_ascii_after_value", {{"s.toml", "[scene]\nfps = 30\xc2\xb5\n"}}, "validate " + S,
        {S + ":2:9: a character outside ASCII outside a string or a comment"}},
+      {"toml_non_ascii_in_a_bad_bare_value", {{"s.toml", "v=1\"\xc2\xa1\""}}, "validate " + S,
+       {S + ":1:5: a character outside ASCII outside a string or a comment"}},
       {"toml_non_ascii_quoted_key", {{"s.toml", "[scene]\n\"f\xc2\xb5s\" = 30\n"}}, "validate " + S,
        {S + ":2:3: a key holds a character outside ASCII"}},
       {"toml_non_ascii_after_backslash", {{"s.toml", "[scene]\nname = \"\"\"a \\\n  \xc3\xa9\"\"\"\n"}}, "validate " + S,

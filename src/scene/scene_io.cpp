@@ -336,6 +336,7 @@ std::optional<Diagnostic> toml_precheck(std::string_view text, const std::string
   int outer_dots = 0;  // the dots of the keys of the open values
   int dots = 0;        // the dots of the key being read
   bool in_key = true, in_header = false, line_start = true;
+  char previous = '\n';  // the last character that is not blank: a quote opens a string only after = [ , { .
   int line = 1;
   std::size_t line_begin = 0;
   auto at = [&](std::size_t i, std::string message) {
@@ -347,14 +348,16 @@ std::optional<Diagnostic> toml_precheck(std::string_view text, const std::string
     const char c = text[i];
     if (c == '\n') {
       ++line, line_begin = i + 1;
-      if (open.empty()) in_key = true, dots = 0, in_header = false, line_start = true;
+      if (open.empty()) in_key = true, dots = 0, in_header = false, line_start = true, previous = '\n';
       continue;
     }
     if (c == '#') {  // a comment, to the end of the line
       while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
       continue;
     }
-    if (c == '"' || c == '\'') {  // a string, skipped (a multi-line one may hold newlines)
+    // A string, skipped (a multi-line one may hold newlines). A quote elsewhere ('v = 1"x"') is part of a
+    // bad bare value, which toml++ scans through to its end: what follows is checked as outside a string.
+    if ((c == '"' || c == '\'') && std::string_view("=[,{.\n").find(previous) != std::string_view::npos) {
       const std::string_view triple = c == '"' ? "\"\"\"" : "'''";
       const std::string_view quote = text.substr(i, 3) == triple ? triple : text.substr(i, 1);
       const bool multi = quote.size() == 3;
@@ -391,9 +394,11 @@ std::optional<Diagnostic> toml_precheck(std::string_view text, const std::string
       }
       i = j < text.size() && text[j] != '\n' ? j : j - 1;
       line_start = false;
+      previous = c;
       continue;
     }
     if (c == ' ' || c == '\t' || c == '\r') continue;
+    previous = c;
     if (non_ascii(c))
       return at(i, "a character outside ASCII outside a string or a comment: TOML allows such characters only "
                    "inside quotes or after #");
