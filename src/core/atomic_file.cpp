@@ -77,8 +77,7 @@ TemporaryFileGuard::TemporaryFileGuard(const std::filesystem::path& path) {
 
 TemporaryFileGuard::~TemporaryFileGuard() {
   if (slot_ < 0) return;
-  g_state[slot_].store(kClaimed, std::memory_order_release);  // the handler no longer sees it
-  g_state[slot_].store(kFree, std::memory_order_release);
+  g_state[slot_].store(kFree, std::memory_order_release);  // the handler no longer sees it
 }
 
 void install_temporary_file_cleanup() {
