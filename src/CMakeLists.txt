@@ -29,6 +29,7 @@ tubule_layer(dynamics
 
 tubule_layer(fiber
   SOURCES fiber/fiber.cpp fiber/voxel_mask.cpp fiber/compartment.cpp fiber/network.cpp fiber/fiber_output.cpp
+          fiber/cytosim.cpp
   DEPS tubule::anim
   PRIVATE_DEPS TIFF::TIFF)
 
@@ -48,6 +49,7 @@ tubule_layer(dna
 
 tubule_layer(scene
   SOURCES scene/scene.cpp scene/scene_io.cpp scene/scene_write.cpp scene/schema_doc.cpp scene/validate.cpp scene/validate_fiber.cpp
+          scene/cytosim_scene.cpp
   DEPS tubule::assembly tubule::fiber tubule::cap tubule::dna
   PRIVATE_DEPS tomlplusplus::tomlplusplus)
 
@@ -56,7 +58,7 @@ tubule_layer(model
   DEPS tubule::scene)
 
 tubule_layer(export
-  SOURCES export/instance_csv.cpp export/structure_writer.cpp export/gltf_writer.cpp
+  SOURCES export/instance_csv.cpp export/structure_writer.cpp export/gltf_writer.cpp export/simularium.cpp
   DEPS tubule::model tubule::molecule)
 
 # gemmi is header-only and slow to compile: only molecule/structure_gemmi.cpp includes it.

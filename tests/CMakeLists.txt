@@ -21,7 +21,8 @@ add_executable(tubule_tests
   gltf_writer_test.cpp
   render_farm_test.cpp
   microtubule_layout_test.cpp
-  bad_input_test.cpp)
+  bad_input_test.cpp
+  cytosim_test.cpp)
 target_link_libraries(tubule_tests PRIVATE tubule::export tubule::model tubule::dynamics tubule::cap tubule::lattice tubule::molecule tubule::render GTest::gtest GTest::gtest_main TinyGLTF::TinyGLTF
   TIFF::TIFF)  # FiberMask: writes TIFFs laid out as other software does
 tubule_set_options(tubule_tests)
@@ -37,10 +38,12 @@ target_link_libraries(tubule_make_cell_mask PRIVATE tubule::fiber)
 tubule_set_options(tubule_make_cell_mask)
 # Real clients read the exports: Blender imports the .glb, PyMOL loads the PDB and mmCIF (headless,
 # bounded waits; skipped where the program is not installed).
-foreach(client blender_glb pymol_structures)
+foreach(client blender_glb pymol_structures simularium_viewer)
   add_test(NAME clients.${client} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/clients/${client}.sh $<TARGET_FILE:tubule> ${PROJECT_SOURCE_DIR})
   set_tests_properties(clients.${client} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 endforeach()
+# The Simularium viewer reads the export of scenes/cytosim-aster.toml, whose Cytosim report is shared data.
+set_tests_properties(clients.simularium_viewer PROPERTIES ENVIRONMENT "TUBULE_DATA_DIR=${PROJECT_SOURCE_DIR}/../shared/data")
 # Every scene of scenes/ renders (tiny, 1 spp), the gallery's figures included.
 add_test(NAME scenes.render_all COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/render_scenes.sh $<TARGET_FILE:tubule> ${PROJECT_SOURCE_DIR})
 set_tests_properties(scenes.render_all PROPERTIES TIMEOUT 300 ENVIRONMENT "TUBULE_DATA_DIR=${PROJECT_SOURCE_DIR}/../shared/data")

@@ -1,11 +1,13 @@
 #include "cli_values.h"
 #include "commands.h"
 #include "export/instance_csv.h"
+#include "export/simularium.h"
 #include "export/structure_writer.h"
 #include "export_glb.h"
 #include "export_select.h"
 #include "model/model.h"
 #include "render/library.h"
+#include "render/renderer.h"
 #include "scene/validate_memory.h"
 #include "scene_loading.h"
 
@@ -41,6 +43,29 @@ void check_atom_limits(const AtomCount& c, StructureFormat format, const std::ve
                                      max_atoms, select));
 }
 
+// `--format simularium`: the scene's camera at the first frame (as `tubule render` frames it) and the
+// renderer's colours, then the estimate, the check and the file.
+void export_simularium(const Scene& scene, const std::string& output, SimulariumOptions o, const GlobalOptions& global) {
+  if (output.empty() || output == "-")
+    throw InputError({}, "--format simularium writes a file: give it with -o FILE.simularium");
+  if (!scene.microtubules)
+    throw InputError({}, "--format simularium writes microtubules and the tubulin at their ends: the scene has no "
+                         "[microtubules]");
+  Model model = build_model(scene);
+  const Bounds bounds = scene.camera.key.empty() ? animation_bounds(model, 12.5f) : Bounds{};
+  const Camera c = scene_camera_at(model, scene, scene.frame_time(o.first_frame), bounds);
+  o.camera = SimulariumCamera{c.position, c.position + c.forward * std::max(c.focus_nm, 1.0f), c.up,
+                              c.fov_y_rad * 57.29578f};
+  o.growing_colour = o.gtp_colour = molecule_colour(Subunit::Beta, Nucleotide::Gtp);
+  o.shrinking_colour = o.gdp_colour = molecule_colour(Subunit::Beta, Nucleotide::Gdp);
+  o.paused_colour = molecule_colour(Subunit::Beta, Nucleotide::None);
+  SimulariumEstimate e = estimate_simularium(model, o);
+  if (!global.quiet) fmt::print(stderr, "simularium: {}\n", e.summary());
+  check_simularium_fits(e, o);
+  write_simularium(output, model, o);
+  if (!global.quiet) fmt::print(stderr, "wrote {}\n", output);
+}
+
 }  // namespace
 
 void add_export_command(CLI::App& app, GlobalOptions& global) {
@@ -57,6 +82,8 @@ void add_export_command(CLI::App& app, GlobalOptions& global) {
     std::size_t max_atoms = 20'000'000;
     std::optional<int> microtubule;
     std::string pfs, rows, select;
+    std::int64_t frame_step = 1, tubulin_every = 1;  // simularium
+    double fiber_step_nm = 100.0, max_mb = 1000.0;
   };
   auto opts = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand(
@@ -73,6 +100,11 @@ void add_export_command(CLI::App& app, GlobalOptions& global) {
       "with a keyframe per frame, at scale 0 in frames without it (1 unit = 1 nm, +y up), and the scene's camera\n"
       "(keyed per frame with --animated). The size is estimated first; too large a scene for a form is an\n"
       "error that says which form fits.\n"
+      "simularium: the JSON trajectory of the Simularium viewer, frames --frames A:B (default all): each\n"
+      "microtubule as a fiber agent (its axis every --fiber-step nm; type microtubule#growing, #shrinking,\n"
+      "#paused), the cap and free tubulin dimers as spheres (tubulin#GTP, tubulin#GDP), in um and s; plots of\n"
+      "the lengths over time, their histogram at the end, catastrophes and rescues. The size is estimated\n"
+      "first; beyond --max-mb the error names a --frame-step, --tubulin-every or --fiber-step that fits.\n"
       "Example: tubule export scenes/sphere-pillar.toml --frame 30 --format csv -o x.csv\n"
       "         tubule export scenes/fig14-dna.toml --format glb --animated --frames 0:119 -o dna.glb\n"
       "         tubule export scenes/fig03d-tube.toml --format pdb --atoms --rows 0:0 -o ring.pdb");
@@ -81,7 +113,7 @@ void add_export_command(CLI::App& app, GlobalOptions& global) {
   cmd->add_option("--time", opts->time, "scene time in seconds, instead of --frame")
       ->check(finite_range(0.0, 1e9))
       ->excludes(frame);
-  cmd->add_option("--format", opts->format, "output format")->check(CLI::IsMember({"csv", "pdb", "cif", "glb"}));
+  cmd->add_option("--format", opts->format, "output format")->check(CLI::IsMember({"csv", "pdb", "cif", "glb", "simularium"}));
   cmd->add_option("-o,--output", opts->output, "output file, written atomically ('-' = standard output)");
   cmd->add_option("--frames", opts->frames, "FIRST:LAST frames, inclusive: one model each (pdb, cif) or one keyframe each (glb --animated)")->excludes(frame);
   cmd->add_flag("--animated", opts->animated, "glb: one node per instance with a keyframe per frame of --frames");
@@ -97,9 +129,39 @@ void add_export_command(CLI::App& app, GlobalOptions& global) {
   cmd->add_option("--rows", opts->rows, "csv, pdb, cif: only dimer rows A:B (inclusive, 0 = the minus end)");
   cmd->add_option("--select", opts->select, "csv, pdb, cif: only instances matching these words (as render.highlight: "
                                             "alpha, beta, gtp, gdp, free, cap, assembled, seam, pf N, mt N, row N)");
+  cmd->add_option("--frame-step", opts->frame_step, "simularium: every Nth frame of --frames")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000}));
+  cmd->add_option("--fiber-step", opts->fiber_step_nm, "simularium: spacing of a microtubule's axis points (nm)")
+      ->check(finite_range(1.0, 1e6))
+      ->capture_default_str();
+  cmd->add_option("--tubulin-every", opts->tubulin_every, "simularium: keep one cap or free tubulin dimer in N")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000}));
+  cmd->add_option("--max-mb", opts->max_mb, "simularium: refuse to write a larger file (MB)")
+      ->check(finite_range(0.001, 1e6))
+      ->capture_default_str();
   cmd->callback([opts, &global] {
     check_output_file(opts->output, "-o");
     Scene scene = load_scene(opts->scene, global);
+    const bool simularium = opts->format == "simularium";
+    if (!simularium && (opts->frame_step != 1 || opts->tubulin_every != 1 || opts->fiber_step_nm != 100.0 ||
+                        opts->max_mb != 1000.0))
+      throw InputError({}, fmt::format("--frame-step, --fiber-step, --tubulin-every and --max-mb are options of "
+                                       "--format simularium (not {})", opts->format));
+    if (simularium) {
+      if (opts->animated || opts->lod != "residues" || opts->atoms || opts->microtubule || !opts->pfs.empty() ||
+          !opts->rows.empty() || !opts->select.empty() || opts->frame || opts->time)
+        throw InputError({}, "--format simularium takes --frames A:B, --frame-step, --fiber-step, --tubulin-every and "
+                             "--max-mb (not --frame, --time, --animated, --lod, --atoms or the selections)");
+      SimulariumOptions o;
+      o.first_frame = 0, o.last_frame = scene.frame_count() - 1;
+      if (!opts->frames.empty()) std::tie(o.first_frame, o.last_frame) = parse_frame_range(opts->frames, scene.frame_count());
+      o.frame_step = opts->frame_step;
+      o.fiber_step_nm = opts->fiber_step_nm;
+      o.tubulin_every = opts->tubulin_every;
+      o.max_bytes = static_cast<std::uint64_t>(opts->max_mb * 1e6);
+      export_simularium(scene, opts->output, o, global);
+      return;
+    }
     if (opts->format == "glb") {
       GlbRequest g;
       g.output = opts->output;

@@ -102,6 +102,11 @@ struct MtFrame {
   CapFrameParams p{};
   double t = 0.0;
   std::vector<Vec3> motion;  // fiber displacement at s = k * motion_step_nm
+  // A fiber with keyed shapes (a simulated fiber, fiber.h FiberShapeKeys) turns far more than the motion
+  // noise bends it: per node also the turn of its frame from rest, and the rest axis, so the lattice's
+  // cross-sections turn with the fiber (empty otherwise: the noise's displacement alone).
+  std::vector<Quat> turn;
+  std::vector<Vec3> axis;
   std::size_t bulk_rows = 0;  // rows [0, bulk_rows) are wholly assembled
   std::size_t end_rows = 0;   // rows [end_rows, ...) are wholly beyond the free cloud
   // The growing sheet per protofilament, in the monomer's rest frame (sheet_shape): the flat sheet's
@@ -167,9 +172,17 @@ MtFrame prepare(const CapModel& model, const CapMicrotubule& mt, double t) {
     double reach = std::min(mt.fiber.length_nm(), f.tip_nm + f.p.cloud_nm + mt.motion_step_nm);
     auto n = static_cast<std::size_t>(std::ceil(reach / mt.motion_step_nm)) + 2;
     f.motion.resize(n);
+    const bool keyed = mt.fiber.motion().shapes != nullptr;
+    if (keyed) f.turn.resize(n), f.axis.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
       double s = static_cast<double>(k) * mt.motion_step_nm;
-      f.motion[k] = Vec3(mt.fiber.sample(s, t).position_nm - mt.fiber.sample(s).position_nm);
+      const FiberSample posed = mt.fiber.sample(s, t), rest = mt.fiber.sample(s);
+      f.motion[k] = Vec3(posed.position_nm - rest.position_nm);
+      if (!keyed) continue;
+      // The rotation taking the rest frame (tangent, normal, binormal) to the posed one.
+      const glm::mat3 to(posed.tangent, posed.normal, posed.binormal), from(rest.tangent, rest.normal, rest.binormal);
+      f.turn[k] = glm::normalize(glm::quat_cast(to * glm::transpose(from)));
+      f.axis[k] = Vec3(rest.position_nm);
     }
   }
   return f;
@@ -184,18 +197,48 @@ inline Vec3 motion_at(const MtFrame& f, const CapMicrotubule& mt, float s) {
   return f.motion[k] + u * (f.motion[k + 1] - f.motion[k]);
 }
 
-// v1: the slot at rest, moved with the fiber.
+// A keyed fiber's turn at arc length s (MtFrame::turn): the slot at p turns about the rest axis there.
+inline void turn_at(const MtFrame& f, const CapMicrotubule& mt, float s, Quat& q, Vec3& axis) {
+  float x = std::max(0.0f, s / static_cast<float>(mt.motion_step_nm));
+  auto k = static_cast<std::size_t>(x);
+  if (k + 1 >= f.turn.size()) {
+    q = f.turn.back(), axis = f.axis.back();
+    return;
+  }
+  float u = x - static_cast<float>(k);
+  const Quat& b = glm::dot(f.turn[k], f.turn[k + 1]) < 0.0f ? -f.turn[k + 1] : f.turn[k + 1];
+  q = glm::normalize(f.turn[k] * (1.0f - u) + b * u);
+  axis = f.axis[k] + u * (f.axis[k + 1] - f.axis[k]);
+}
+
+// v1: the slot at rest, moved with the fiber (and turned with a keyed fiber's frame).
 inline Transform assembled(const CapMicrotubule& mt, const MtFrame& f, std::size_t m) {
   Transform x = mt.rest(m);
-  if (!f.motion.empty()) x.position += motion_at(f, mt, mt.s_of(m));  // s only when it is needed
+  if (f.motion.empty()) return x;
+  const float s = mt.s_of(m);  // s only when it is needed
+  if (!f.turn.empty()) {
+    Quat q;
+    Vec3 a;
+    turn_at(f, mt, s, q, a);
+    x.position = a + q * (x.position - a);
+    x.rotation = q * x.rotation;
+  }
+  x.position += motion_at(f, mt, s);
   return x;
 }
 
 // Its position alone (the same bits), without the rotation a computed rest transform would compose.
 inline Vec3 assembled_position(const CapMicrotubule& mt, const MtFrame& f, std::size_t m) {
   Vec3 p = mt.rest_position(m);
-  if (!f.motion.empty()) p += motion_at(f, mt, mt.s_of(m));
-  return p;
+  if (f.motion.empty()) return p;
+  const float s = mt.s_of(m);
+  if (!f.turn.empty()) {
+    Quat q;
+    Vec3 a;
+    turn_at(f, mt, s, q, a);
+    p = a + q * (p - a);
+  }
+  return p + motion_at(f, mt, s);
 }
 
 Quat rotation_from_vector(const Vec3& r) {
@@ -335,7 +378,7 @@ void write_identity(const CapMicrotubule& mt, std::size_t m, Frame& out, std::si
 void write_bulk_transforms(const CapMicrotubule& mt, const MtFrame& f, std::size_t m0, std::size_t m1, Frame& out,
                            std::size_t o) {
   const std::size_t n = m1 - m0;
-  if (!mt.rest_on_demand()) {
+  if (!mt.rest_on_demand() && f.turn.empty()) {  // a turning fiber goes through assembled() below
     stream_copy(&out.qw[o], mt.qw.data() + m0, n * sizeof(float));
     stream_copy(&out.qx[o], mt.qx.data() + m0, n * sizeof(float));
     stream_copy(&out.qy[o], mt.qy.data() + m0, n * sizeof(float));
@@ -422,7 +465,9 @@ void write_bulk(const CapMicrotubule& mt, const MtFrame& f, std::size_t m0, std:
     for (std::size_t i = 0; i < n; ++i) {
       std::size_t m = m0 + i;
       Vec3 v;
-      if (m < fast) {
+      if (m < fast && !f.turn.empty()) {
+        v = (assembled_position(mt, *after, m) - assembled_position(mt, *before, m)) * inv;
+      } else if (m < fast) {
         float s = mt.s_of(m);
         v = (motion_at(*after, mt, s) - motion_at(*before, mt, s)) * inv;
       } else {
@@ -449,6 +494,8 @@ class DeferredBulk final : public DeferredInstances {
     std::uint64_t k = splitmix64(mt_.serial ^ 0xB0C4ull);
     for (const Vec3& d : f_.motion)
       for (int a = 0; a < 3; ++a) k = splitmix64(k ^ float_bits(d[a]));
+    for (const Quat& q : f_.turn)
+      for (int a = 0; a < 4; ++a) k = splitmix64(k ^ float_bits(q[a]));
     key_ = k;
   }
   void write(std::size_t first, std::size_t n, Frame& out, std::size_t at) const override {

@@ -37,7 +37,8 @@
 //
 // Not modelled: curved (rather than flat) growing sheets and flared growing ends (McIntosh 2018),
 // oligomers and rings released by shrinking ends (Mandelkow 1991), lattice compaction moving with the
-// tip, and rotation of assembled monomers by the fiber motion (only their positions follow it).
+// tip, and rotation of assembled monomers by the fiber's noise motion (only their positions follow it; a
+// fiber with keyed shapes, such as a Cytosim fiber, turns its monomers with its frames as well).
 #pragma once
 
 #include "anim/frame.h"

@@ -80,8 +80,32 @@ Fiber straight_fiber(const MicrotubulesParams& p, std::size_t k, std::size_t n, 
 
 }  // namespace
 
+LengthTrack length_track_of(const std::vector<FiberLengthKey>& keys) {
+  LengthTrace trace;
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    trace.points.push_back({keys[k].t_s, keys[k].length_um});
+    GrowthPhase g = GrowthPhase::Paused;
+    switch (keys[k].state) {
+      case FiberEndState::Growing: g = GrowthPhase::Growing; break;
+      case FiberEndState::Shrinking: g = GrowthPhase::Shrinking; break;
+      case FiberEndState::Paused: g = GrowthPhase::Paused; break;
+      case FiberEndState::BySlope:
+        if (k + 1 < keys.size()) {
+          const double slope = (keys[k + 1].length_um - keys[k].length_um) / (keys[k + 1].t_s - keys[k].t_s);
+          g = slope > 1e-9 ? GrowthPhase::Growing : (slope < -1e-9 ? GrowthPhase::Shrinking : GrowthPhase::Paused);
+        } else if (k > 0) {
+          g = trace.phases.back();
+        }
+        break;
+    }
+    trace.phases.push_back(g);
+  }
+  return LengthTrack::from_trace(trace);
+}
+
 CapModel build_microtubules(const MicrotubulesParams& p, double duration_s, std::uint64_t seed,
-                            const std::filesystem::path& scene_dir, const std::vector<Fiber>* network) {
+                            const std::filesystem::path& scene_dir, const std::vector<Fiber>* network,
+                            const std::vector<std::vector<FiberLengthKey>>* network_lengths) {
   CapModel model;
   model.params = p.cap;
   auto n = static_cast<std::size_t>(p.count);
@@ -99,7 +123,11 @@ CapModel build_microtubules(const MicrotubulesParams& p, double duration_s, std:
   std::vector<LengthTrack> tracks(n);
   for (std::size_t k = 0; k < n; ++k) {
     auto mt = static_cast<std::int64_t>(k);
-    tracks[k] = build_length_track(p.dynamics_of(mt), mt, fibers[k].length_nm() / 1000.0, duration_s, seed, scene_dir);
+    if (p.layout == MicrotubuleLayout::Network && network_lengths && k < network_lengths->size() &&
+        !(*network_lengths)[k].empty())
+      tracks[k] = length_track_of((*network_lengths)[k]);
+    else
+      tracks[k] = build_length_track(p.dynamics_of(mt), mt, fibers[k].length_nm() / 1000.0, duration_s, seed, scene_dir);
   }
   std::vector<MicrotubuleLattice> lattices;
   std::size_t monomers = 0;
@@ -110,8 +138,12 @@ CapModel build_microtubules(const MicrotubulesParams& p, double duration_s, std:
   RestTransforms rest = monomers > kKeepRestTransformsUpTo ? RestTransforms::ComputeWhereCheap : RestTransforms::Keep;
   for (std::size_t k = 0; k < n; ++k) {
     LatticeNoise noise = LatticeNoise::for_microtubule(p.lattice, seed, k);
+    const bool keyed = fibers[k].motion().shapes != nullptr;
     model.microtubules[k] = build_cap_microtubule(static_cast<std::int32_t>(k), std::move(fibers[k]), std::move(lattices[k]),
                                                   noise, std::move(tracks[k]), p.cap, seed, rest);
+    // A simulated fiber bends far more between its keys than the motion noise does: its displacement is
+    // tabled every 20 nm (linear in between: under 0.5 nm off for curvatures up to ~10 /um).
+    if (keyed) model.microtubules[k].motion_step_nm = 20.0;
   }
   return model;
 }

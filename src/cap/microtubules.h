@@ -12,6 +12,7 @@
 
 #include "cap/cap.h"
 #include "dynamics/dynamics_params.h"
+#include "fiber/network.h"
 #include "lattice/lattice_spec.h"
 
 #include <filesystem>
@@ -61,8 +62,14 @@ LengthTrack build_length_track(const DynamicsParams& p, std::int64_t mt, double 
                                std::uint64_t seed, const std::filesystem::path& scene_dir);
 
 // `network`: the fibers of [fibers] for layout = network (ignored by the other layouts); the first
-// min(count, network->size()) of them carry microtubules.
+// min(count, network->size()) of them carry microtubules. `network_lengths` (simulated fibers,
+// fiber/cytosim.h): each fiber's length over time, which its microtubule follows instead of its dynamics.
 CapModel build_microtubules(const MicrotubulesParams& p, double duration_s, std::uint64_t seed,
-                            const std::filesystem::path& scene_dir, const std::vector<Fiber>* network = nullptr);
+                            const std::filesystem::path& scene_dir, const std::vector<Fiber>* network = nullptr,
+                            const std::vector<std::vector<FiberLengthKey>>* network_lengths = nullptr);
+
+// A simulated fiber's length keys as a length track: the phase of each piece as the simulation gives it,
+// else from the sign of the change (|dL/dt| <= 1e-9 um/s a pause).
+LengthTrack length_track_of(const std::vector<FiberLengthKey>& keys);
 
 }  // namespace tubule

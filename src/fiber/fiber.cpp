@@ -254,10 +254,53 @@ FiberSample Fiber::sample(double s_nm) const {
 // Displacement perpendicular to the rest tangent, along the node's RMF normal and binormal: to first
 // order it does not stretch the fiber, so arc length stays (nearly) arc length after displacement.
 Fiber::MotionAt Fiber::motion_at(double t) const {
-  return {motion_.amplitude_nm.at(t), motion_.frequency_per_um.at(t) / 1000.0, motion_.frequency_per_s.integral_to(t)};
+  MotionAt m{};
+  if (const FiberShapeKeys* k = motion_.shapes.get()) {
+    // Catmull-Rom in time as weights on the keys j-1, j, j+1, j+2 of the piece [t_j, t_j+1] holding t.
+    const std::vector<double>& T = k->t_s;
+    const std::size_t n = T.size();
+    for (std::size_t q = 0; q < 4; ++q) m.key[q] = 0, m.weight[q] = 0.0;
+    if (n == 1 || t <= T.front() || t >= T.back()) {
+      m.key[1] = (n == 1 || t <= T.front()) ? 0 : n - 1;
+      m.weight[1] = 1.0;
+      return m;
+    }
+    const std::size_t j = static_cast<std::size_t>(std::upper_bound(T.begin(), T.end(), t) - T.begin()) - 1;
+    const double h = T[j + 1] - T[j], u = (t - T[j]) / h, u2 = u * u, u3 = u2 * u;
+    const double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
+    m.key[0] = j > 0 ? j - 1 : j;
+    m.key[1] = j;
+    m.key[2] = j + 1;
+    m.key[3] = j + 2 < n ? j + 2 : j + 1;
+    m.weight[1] = h00;
+    m.weight[2] = h01;
+    // Tangent at j: (p[j+1] - p[j-1]) h / (t[j+1] - t[j-1]), or one-sided (p[j+1] - p[j]) at the first key.
+    const double a = j > 0 ? h / (T[j + 1] - T[j - 1]) : 1.0;
+    m.weight[2] += h10 * a;
+    m.weight[0] -= h10 * a;
+    // At j+1: (p[j+2] - p[j]) h / (t[j+2] - t[j]), or one-sided at the last key.
+    const double b = j + 2 < n ? h / (T[j + 2] - T[j]) : 1.0;
+    m.weight[3] += h11 * b;
+    m.weight[1] -= h11 * b;
+    return m;
+  }
+  return {motion_.amplitude_nm.at(t), motion_.frequency_per_um.at(t) / 1000.0, motion_.frequency_per_s.integral_to(t), {}, {}};
 }
 
 void Fiber::displaced_node(std::size_t i, const MotionAt& m, DVec3& p, Vec3& tan, Vec3& nor) const {
+  if (const FiberShapeKeys* k = motion_.shapes.get()) {
+    p = DVec3(0.0);
+    Vec3 t(0.0f), n(0.0f);
+    for (std::size_t q = 0; q < 4; ++q) {
+      if (m.weight[q] == 0.0) continue;
+      p += m.weight[q] * k->pos[m.key[q]][i];
+      t += static_cast<float>(m.weight[q]) * k->tan[m.key[q]][i];
+      n += static_cast<float>(m.weight[q]) * k->nor[m.key[q]][i];
+    }
+    tan = glm::normalize(t);
+    nor = glm::normalize(n - glm::dot(n, tan) * tan);
+    return;
+  }
   double s = (i + 1 == pos_.size()) ? length_nm_ : ds_ * static_cast<double>(i);
   double anchor = motion_.anchor_length_um * 1000.0;
   double w = 1.0, dw = 0.0;
@@ -303,6 +346,44 @@ Fiber Fiber::posed(double t) const {
   MotionAt m = motion_at(t);
   for (std::size_t i = 0; i < pos_.size(); ++i) displaced_node(i, m, out.pos_[i], out.tan_[i], out.nor_[i]);
   out.straight_ = false;  // displaced: sampled through its table
+  return out;
+}
+
+Fiber Fiber::keyed(const std::vector<double>& times_s, const std::vector<std::vector<DVec3>>& shapes_nm, double length_nm) {
+  TUBULE_CHECK(!shapes_nm.empty() && shapes_nm.size() == times_s.size());
+  // The rest: the first shape, with a point beyond its end where it is shorter than the fiber.
+  Fiber first = through_points(shapes_nm.front());
+  std::vector<DVec3> rest_points = first.control_points_nm();
+  if (length_nm > first.length_nm() + 1e-3) {
+    rest_points.push_back(rest_points.back() + (length_nm - first.length_nm()) * DVec3(first.sample(first.length_nm()).tangent));
+  }
+  Fiber out = through_points(rest_points);
+  auto keys = std::make_shared<FiberShapeKeys>();
+  keys->t_s = times_s;
+  const std::size_t nodes = out.pos_.size();
+  DVec3 normal(0.0);
+  for (std::size_t k = 0; k < shapes_nm.size(); ++k) {
+    // Each shape's frames start from the previous shape's normal at the minus end, so they turn with it.
+    Fiber shape = k == 0 ? first : through_points(shapes_nm[k], normal);
+    normal = DVec3(shape.sample(0.0).normal);
+    std::vector<DVec3>& P = keys->pos.emplace_back(nodes);
+    std::vector<Vec3>& Tn = keys->tan.emplace_back(nodes);
+    std::vector<Vec3>& N = keys->nor.emplace_back(nodes);
+    const double L = shape.length_nm();
+    const FiberSample end = shape.sample(L);
+    for (std::size_t i = 0; i < nodes; ++i) {
+      const double s = (i + 1 == nodes) ? out.length_nm_ : out.ds_ * static_cast<double>(i);
+      if (s <= L) {
+        const FiberSample x = shape.sample(s);
+        P[i] = x.position_nm, Tn[i] = x.tangent, N[i] = x.normal;
+      } else {  // straight on beyond its end
+        P[i] = end.position_nm + (s - L) * DVec3(end.tangent), Tn[i] = end.tangent, N[i] = end.normal;
+      }
+    }
+  }
+  FiberMotion motion;
+  motion.shapes = std::move(keys);
+  out.set_motion(motion);
   return out;
 }
 

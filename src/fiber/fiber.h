@@ -22,6 +22,7 @@
 #include "core/math.h"
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace tubule {
@@ -36,6 +37,17 @@ struct FiberSample {
   Vec3 binormal;      // tangent x normal
 };
 
+// Keyframed shapes of a fiber (a simulated fiber, fiber/cytosim.h): at each time t_s[k] (increasing) the
+// centreline's arc-length table, node i at the rest fiber's node arc length, with unit tangents and
+// rotation-minimising normals. Between keys every node moves on a Catmull-Rom spline in time (C1, through
+// each key, non-uniform key spacing: Hermite tangents from the neighbouring keys, one-sided at the ends);
+// before the first key and after the last the shape is held.
+struct FiberShapeKeys {
+  std::vector<double> t_s;
+  std::vector<std::vector<DVec3>> pos;
+  std::vector<std::vector<Vec3>> tan, nor;
+};
+
 // Motion of a fiber over time: displacement(s, t) = amplitude(t) * envelope(s) * noise(s f_s, t f_t),
 // noise = three independent channels of 2D value noise with smoothstep interpolation (continuous
 // slope along s, so the displaced tangent is continuous and the lattice does not tear).
@@ -47,8 +59,10 @@ struct FiberMotion {
   Param frequency_per_s = 0.5;
   double anchor_length_um = 2.0;   // envelope rises smoothly from 0 at s = 0 to 1 at this arc length
   std::uint64_t key = 0;           // noise stream key (RandomStream key, Purpose::FiberMotion)
+  // Instead of the noise: the fiber's shape over time (Fiber::keyed sets it; the noise keys are unused).
+  std::shared_ptr<const FiberShapeKeys> shapes;
 
-  bool active() const { return amplitude_nm.animated() || amplitude_nm.value != 0.0; }
+  bool active() const { return shapes != nullptr || amplitude_nm.animated() || amplitude_nm.value != 0.0; }
 };
 
 class Fiber {
@@ -64,6 +78,12 @@ class Fiber {
   // Same, with the RMF normal at s = 0 chosen as `first_normal` projected perpendicular to the tangent
   // (when they are not parallel); by default a fixed world axis is projected.
   static Fiber through_points(std::vector<DVec3> control_points_nm, DVec3 first_normal);
+  // A fiber whose shape at time times_s[k] (increasing) is the spline through shapes_nm[k] (each at least 2
+  // distinct points, minus end first), interpolated between (FiberShapeKeys), `length_nm` long: a shape
+  // shorter than that goes on straight along its end tangent. The rest shape is the first, so extended.
+  // sample(s, times_s[k]) is the spline of shape k at its arc length s, to well under a nanometre.
+  static Fiber keyed(const std::vector<double>& times_s, const std::vector<std::vector<DVec3>>& shapes_nm,
+                     double length_nm);
 
   double length_nm() const { return length_nm_; }
   // Rest shape, s clamped to [0, length].
@@ -98,6 +118,8 @@ class Fiber {
   // The motion's values at one time: amplitude, spatial frequency (per nm) and noise phase.
   struct MotionAt {
     double amplitude, per_nm, phase;
+    std::size_t key[4];  // shape keys and their weights at t (FiberShapeKeys)
+    double weight[4];
   };
   MotionAt motion_at(double t) const;
   void displaced_node(std::size_t i, const MotionAt& m, DVec3& p, Vec3& tan, Vec3& nor) const;

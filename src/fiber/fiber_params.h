@@ -132,7 +132,19 @@ struct FiberMotionParams {
 
 // ---- the network ([fibers]) ----
 
+// Where the fibers come from: generated random walks, or a Cytosim simulation's report (fiber/cytosim.h).
+enum class FiberSource { RandomWalk, Cytosim };
+
 struct FiberNetworkParams {
+  FiberSource source = FiberSource::RandomWalk;
+  // Cytosim: `report fiber:points` (and optionally `report fiber:end`), found beside the scene or in
+  // $TUBULE_DATA_DIR; the keys below say how to read it. The walk's keys are then unused.
+  std::string cytosim_report;
+  std::string cytosim_end_report;
+  double cytosim_unit_nm = 1000.0;          // nm per report length unit (Cytosim works in um)
+  double cytosim_time_scale = 1.0;          // scene seconds per report second
+  double cytosim_frame_interval_s = 1.0;    // report seconds between frames that have no '% time'
+  std::string cytosim_classes;              // "" = every fiber class, else e.g. "f1 f2"
   std::int64_t count = 100;            // number of fibers
   double persistence_length_um = 30.0;  // apparent Lp in living cells (Brangwynne, MacKintosh & Weitz 2007 PNAS);
                                         // the thermal Lp is ~5 mm (Gittes et al. 1993 JCB 120:923)

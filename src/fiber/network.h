@@ -42,10 +42,23 @@ namespace tubule {
 
 inline constexpr std::uint64_t kFiberNetworkObject = 0x46494245u;  // "FIBE": object id of the network
 
+// How a fiber's length changes from one length key to the next: as given by a simulation (Cytosim's
+// plus-end state), or from the sign of the change.
+enum class FiberEndState : std::uint8_t { BySlope, Growing, Shrinking, Paused };
+struct FiberLengthKey {
+  double t_s = 0.0;
+  double length_um = 0.0;
+  FiberEndState state = FiberEndState::BySlope;  // of the piece from this key to the next
+};
+
 struct FiberNetwork {
   Compartment compartment;
   std::vector<Fiber> fibers;  // fiber.id = its index k in [0, count) (a fiber with no room is dropped)
   std::vector<std::string> warnings;
+  // Simulated fibers (fiber/cytosim.h) only, one per fiber: its length over time, which the microtubule on
+  // it follows instead of [microtubules.dynamics], and its identity in the simulation.
+  std::vector<std::vector<FiberLengthKey>> lengths;
+  std::vector<std::int64_t> source_ids;
 };
 
 // Generates the network. Throws InputError for a bad parameter (e.g. Lp <= 0) or an origin outside

@@ -1,6 +1,7 @@
 #include "model/model.h"
 
 #include "cap/microtubules.h"
+#include "scene/cytosim_scene.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -13,14 +14,17 @@ Model build_model(const Scene& scene) {
   auto seed = static_cast<std::uint64_t>(scene.scene.seed);
   std::filesystem::path dir = scene.source.empty() ? std::filesystem::path() : std::filesystem::path(scene.source).parent_path();
   // The network first: microtubules with layout = network lie along its fibers.
-  if (scene.fibers) {
+  if (scene.fibers && scene.fibers->source == FiberSource::Cytosim) {
+    model.fibers = build_cytosim_network(load_cytosim_report(*scene.fibers, scene.source), cytosim_settings(*scene.fibers));
+  } else if (scene.fibers) {
     Compartment compartment = scene.cell ? make_compartment(scene.cell->compartment, dir) : Compartment();
     model.fibers = build_fiber_network(*scene.fibers, std::move(compartment), seed);
   }
   if (scene.microtubules) {
     const std::vector<Fiber>* network = model.fibers ? &model.fibers->fibers : nullptr;
     model.microtubules = build_microtubules(*scene.microtubules, scene.scene.duration_s, seed,
-                                            dir.empty() ? std::filesystem::path(".") : dir, network);
+                                            dir.empty() ? std::filesystem::path(".") : dir, network,
+                                            model.fibers ? &model.fibers->lengths : nullptr);
   }
   if (scene.assembly) model.assembly = build_assembly(*scene.assembly, seed);
   if (scene.dna) model.dna = build_dna(*scene.dna, seed);

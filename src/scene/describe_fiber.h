@@ -138,9 +138,30 @@ void describe(V& v, FiberMotionParams& p) {
           p.anchor_length_um);
 }
 
+inline constexpr EnumName<FiberSource> kFiberSourceNames[] = {{FiberSource::RandomWalk, "random_walk"},
+                                                              {FiberSource::Cytosim, "cytosim"}};
+
 template <class V>
 void describe(V& v, FiberNetworkParams& p) {
-  v.field({"count", "", "number of fibers", 0, 1000000}, p.count);
+  v.choice({"source", "", "random walks generated here, or the fibers of a Cytosim simulation (cytosim_report): "
+                          "each fiber's vertices and length over time"},
+           p.source, std::span(kFiberSourceNames));
+  v.field({"cytosim_report", "", "cytosim: a `report fiber:points` text file, looked up as given, beside the scene, "
+                                 "then in $TUBULE_DATA_DIR"},
+          p.cytosim_report);
+  v.field({"cytosim_end_report", "", "cytosim, optional: a `report fiber:end` of the same run: plus-end states (1 "
+                                     "growing, 4 shrinking, 0 paused) instead of the sign of the length change"},
+          p.cytosim_end_report);
+  v.field({"cytosim_unit_nm", "nm", "cytosim: nm per length unit of the report (Cytosim's unit is the um)", 1e-3, 1e9},
+          p.cytosim_unit_nm);
+  v.field({"cytosim_time_scale", "", "cytosim: scene seconds per report second (10 = ten times slower)", 1e-6, 1e6},
+          p.cytosim_time_scale);
+  v.field({"cytosim_frame_interval_s", "s", "cytosim: report seconds between frames that have no `% time` line",
+           1e-9, 1e6},
+          p.cytosim_frame_interval_s);
+  v.field({"cytosim_classes", "", "cytosim: the fiber classes to take, e.g. \"f1 f2\" (empty = every class)"},
+          p.cytosim_classes);
+  v.field({"count", "", "random_walk: number of fibers", 0, 1000000}, p.count);
   v.field({"persistence_length_um", "um",
            "persistence length of the walk (30 um: apparent value in living cells, Brangwynne et al. 2007)", 0.001, 1e9},
           p.persistence_length_um);

@@ -162,7 +162,7 @@ static void validate_microtubules(const Scene& scene, const SceneLocations& wher
                                  "[fibers] table, and the scene has none");
       return;
     }
-    if (m.count > scene.fibers->count)
+    if (m.count > scene.fibers->count && scene.fibers->source == FiberSource::RandomWalk)
       err("microtubules.count", fmt::format("'microtubules.count' = {} is more than the {} fibers of [fibers] "
                                             "(layout = \"network\": one microtubule per fiber)",
                                             m.count, scene.fibers->count));

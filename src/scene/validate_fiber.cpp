@@ -2,6 +2,7 @@
 
 #include "fiber/compartment.h"
 #include "fiber/network.h"
+#include "scene/cytosim_scene.h"
 #include "scene/validate_memory.h"
 
 #include <fmt/format.h>
@@ -70,6 +71,24 @@ std::optional<VoxelMask> checked_mask(const MaskParams& m, const SceneLocations&
   return mask;
 }
 
+// Reads the Cytosim reports and builds their fibers, reporting problems at the key that names the file,
+// each with the report's own file:line.
+void validate_cytosim(const FiberNetworkParams& f, const SceneLocations& where, std::vector<Diagnostic>& errors) {
+  const char* key = f.cytosim_report.empty() ? "fibers.source" : "fibers.cytosim_report";
+  try {
+    CytosimReport report = load_cytosim_report(f, where.file);
+    build_cytosim_network(report, cytosim_settings(f));
+  } catch (const InputError& e) {
+    for (const Diagnostic& d : e.diagnostics()) {
+      // A problem inside a report keeps its own file:line after the key that names the report.
+      std::string msg = d.where.file.empty()
+                            ? d.message
+                            : fmt::format("'fibers.cytosim_report' = \"{}\": {}", f.cytosim_report, d.to_string());
+      errors.push_back({where.at(key), std::move(msg)});
+    }
+  }
+}
+
 }  // namespace
 
 void validate_fiber_scene(const Scene& scene, const SceneLocations& where, std::vector<Diagnostic>& errors,
@@ -90,6 +109,10 @@ void validate_fiber_scene(const Scene& scene, const SceneLocations& where, std::
   }
   if (!scene.fibers) return;
   const FiberNetworkParams& f = *scene.fibers;
+  if (f.source == FiberSource::Cytosim) {
+    validate_cytosim(f, where, errors);
+    return;  // the walk's keys and the compartment do not apply
+  }
   if (const auto* s = std::get_if<SeedsParams>(&f.origin); s && s->seed.empty() && f.count > 0)
     err("fibers.origin", "'fibers.origin' of kind \"seeds\" needs at least one [[fibers.origin.seed]] table");
   if (const auto* s = std::get_if<SpindleParams>(&f.origin)) {
