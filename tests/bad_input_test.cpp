@@ -96,6 +96,13 @@ std::string masked(const std::string& mask, const std::string& extra = "") {
          extra + "\n[fibers]\ncount = 3\nmax_length_um = 5.0\n";
 }
 
+// A scene on a Cytosim report, and a valid report of one frame to break (what follows it is line 7).
+std::string cytosim(const std::string& report, const std::string& extra = "") {
+  return "[scene]\nduration_s = 1.0\n\n[fibers]\nsource = \"cytosim\"\ncytosim_report = \"" + report + "\"\n" + extra +
+         "\n[microtubules]\ncount = 1\nlayout = \"network\"\n";
+}
+const std::string kReport = "% frame 0\n% time 0\n% identity posX posY posZ\n% fiber f1:1 0.1\n1 0 0 0\n1 0.1 0 0\n";
+
 std::vector<BadInput> catalogue() {
   const std::string S = "{dir}/s.toml";  // the scene of most cases
   const std::string cli = "(error|Error|ERROR)";
@@ -232,6 +239,41 @@ std::vector<BadInput> catalogue() {
        {S + ":\\d+:\\d+: .*cut short"}},
       {"mask_label_absent", {{"s.toml", masked("m.tif", "label = 5\n")}, {"m.tif", "@cell-mask.tif"}}, "validate " + S,
        {S + ":\\d+:\\d+: 'cell.compartment.label' = 5: .*no voxel of the mask has the label 5"}},
+
+      // --- Cytosim reports ([fibers] source = "cytosim") ---
+      {"cytosim_report_missing", {{"s.toml", cytosim("nope.txt")}}, "validate " + S,
+       {S + ":\\d+:\\d+: 'fibers.cytosim_report' = \"nope.txt\": not found"}},
+      {"cytosim_report_required", {{"s.toml", cytosim("")}}, "validate " + S,
+       {S + ":\\d+:\\d+: 'fibers.cytosim_report' is required"}},
+      {"cytosim_nan_coordinate", {{"s.toml", cytosim("r.txt")}, {"r.txt", kReport + "1 0.2 nan 0\n"}}, "validate " + S,
+       {S + ":\\d+:\\d+: 'fibers.cytosim_report' = \"r.txt\": \\S*r.txt:7: column 3: 'nan' is not a finite number"}},
+      {"cytosim_absurd_coordinate", {{"s.toml", cytosim("r.txt")}, {"r.txt", kReport + "1 1e300 0 0\n"}},
+       "export " + S + " --format simularium -o {dir}/x.simularium", {"\\S*r.txt:7: column 2: 1e\\+300 is out of range"}},
+      {"cytosim_vertex_of_another_fiber", {{"s.toml", cytosim("r.txt")}, {"r.txt", kReport + "2 0.2 0 0\n"}},
+       "validate " + S, {"r.txt:7: the vertex row's identity '2' is not the fiber's, 1"}},
+      {"cytosim_times_decrease", {{"s.toml", cytosim("r.txt")}, {"r.txt", kReport + "% frame 1\n% time -1\n"}},
+       "validate " + S, {"r.txt:8: time -1 is not after the previous frame's time 0"}},
+      {"cytosim_binary_garbage", {{"s.toml", cytosim("r.txt")}, {"r.txt", bytes("\x89PNG\r\n\x1a\n\0\0\0\rIHDR")}},
+       "validate " + S, {"r.txt:1: a vertex row outside a fiber"}},
+      {"cytosim_no_frame", {{"s.toml", cytosim("r.txt")}, {"r.txt", "% report fiber:points\n"}}, "validate " + S,
+       {"r.txt: no frame"}},
+      {"cytosim_class_absent", {{"s.toml", cytosim("r.txt", "cytosim_classes = \"f9\"\n")}, {"r.txt", kReport}},
+       "validate " + S, {S + ":\\d+:\\d+: fiber class 'f9' is not in the report \\S*r.txt, whose classes are f1"}},
+      {"cytosim_end_state_out_of_range",
+       {{"s.toml", cytosim("r.txt", "cytosim_end_report = \"e.txt\"\n")}, {"r.txt", kReport}, {"e.txt", "% frame 0\n1 1 0.1 7 0 0 0 1 0 0\n"}},
+       "validate " + S, {"e.txt:2: column 4: '7' is not a Cytosim end state"}},
+      // --- Simularium export ---
+      {"simularium_to_stdout", {{"s.toml", kTube}}, "export " + S + " --format simularium", {"-o FILE.simularium"}},
+      {"simularium_fiber_step_nan", {{"s.toml", kTube}}, "export " + S + " --format simularium --fiber-step nan -o {dir}/x.simularium",
+       {"--fiber-step"}},
+      {"simularium_frame_step_zero", {{"s.toml", kTube}}, "export " + S + " --format simularium --frame-step 0 -o {dir}/x.simularium",
+       {"--frame-step"}},
+      {"simularium_too_large", {{"s.toml", kTube}}, "export " + S + " --format simularium --max-mb 0.001 -o {dir}/x.simularium",
+       {"more than --max-mb 0.001. It fits with --frame-step \\d+"}},
+      {"simularium_with_a_frame", {{"s.toml", kTube}}, "export " + S + " --format simularium --frame 2 -o {dir}/x.simularium",
+       {"--format simularium takes --frames A:B"}},
+      {"simularium_option_of_csv", {{"s.toml", kTube}}, "export " + S + " --tubulin-every 3 -o {dir}/x.csv",
+       {"options of --format simularium \\(not csv\\)"}},
 
       // --- The command line: commands, flags and their values ---
       {"cli_unknown_command", {}, "frobnicate", {"'frobnicate' is not a tubule command"}},

@@ -73,6 +73,7 @@ TEST(Cytosim, MalformedReportsAreErrorsAtTheirLine) {
   EXPECT_EQ(err("% frame 0\n% fiber f1:1\n2 0 0 0\n"), "r.txt:3: the vertex row's identity '2' is not the fiber's, 1");
   EXPECT_EQ(err("% frame 0\n% fiber f1:1\n1 0 0 0\n% end\n"),
             "r.txt:4: fiber 1 (from line 2) has 1 vertex: a fiber needs at least two");
+  EXPECT_EQ(err("% frame 0\n% fiber f1:1\n1 0 0 0\n"), "r.txt:3: fiber 1 (from line 2) has 1 vertex: a fiber needs at least two");
   EXPECT_EQ(err("% frame 1\n% time 1\n% frame 0\n"), "r.txt:3: frame 0 after frame 1: frame numbers must increase");
   EXPECT_EQ(err("% frame 0\n% time 1\n% fiber f1:1\n1 0 0 0\n1 1 0 0\n% frame 1\n% time 1\n"),
             "r.txt:7: time 1 is not after the previous frame's time 1: times must increase");

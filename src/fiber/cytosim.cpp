@@ -53,8 +53,9 @@ std::string shown(std::string_view s) {
 
 // A report's lines, numbered from 1, blank ones skipped: comment(n, words after '%') for comment lines
 // with words, row(n, words, line) for the others.
+// Returns the number of lines.
 template <class C, class R>
-void for_each_line(std::string_view text, C&& comment, R&& row);
+int for_each_line(std::string_view text, C&& comment, R&& row);
 
 std::string read_text(const std::filesystem::path& path, const char* what) {
   std::ifstream in(path, std::ios::binary);
@@ -82,7 +83,7 @@ bool is_comment(std::string_view line) {
 bool is_blank(std::string_view line) { return split_words(line).empty(); }
 
 template <class C, class R>
-void for_each_line(std::string_view text, C&& comment, R&& row) {
+int for_each_line(std::string_view text, C&& comment, R&& row) {
   int n = 0;
   std::size_t k = 0;
   while (k < text.size()) {
@@ -99,6 +100,7 @@ void for_each_line(std::string_view text, C&& comment, R&& row) {
       row(n, split_words(line), line);
     }
   }
+  return n;
 }
 
 }  // namespace
@@ -200,8 +202,7 @@ CytosimReport parse_cytosim_points(std::string_view text, const std::string& fil
     }
     current->points.push_back({x[0], x[1], dims == 3 ? x[2] : 0.0});
   };
-  for_each_line(text, comment, vertex);
-  finish_fiber(0);
+  finish_fiber(for_each_line(text, comment, vertex));
   if (r.frames.empty())
     throw InputError({file, 0}, "no frame: a Cytosim 'report fiber:points' starts each frame with '% frame N'");
   // Frames must all carry a time, or none.
