@@ -40,5 +40,6 @@ target_compile_definitions(fuzz_scene PRIVATE TUBULE_FUZZ_SCENE_SOURCE="${PROJEC
 tubule_fuzzer(fuzz_trace_csv tubule::dynamics)
 tubule_fuzzer(fuzz_mask tubule::fiber)
 tubule_fuzzer(fuzz_structure tubule::molecule)
+tubule_fuzzer(fuzz_cytosim tubule::cap)
 
-add_custom_target(fuzz_all DEPENDS fuzz_scene fuzz_trace_csv fuzz_mask fuzz_structure)
+add_custom_target(fuzz_all DEPENDS fuzz_scene fuzz_trace_csv fuzz_mask fuzz_structure fuzz_cytosim)

@@ -7,14 +7,14 @@
 #   fuzz/run.sh SECONDS [TARGET...]      (run from the repository root)
 #
 # Environment: BUILD_FUZZ (default build-fuzz), TUBULE_DATA_DIR (default ../shared/data: 1tub.pdb there
-# is an extra seed of fuzz_structure), FUZZ_FLAGS (more libFuzzer flags, e.g. -use_value_profile=1).
+# is an extra seed of fuzz_structure, cytosim/ of fuzz_cytosim), FUZZ_FLAGS (more libFuzzer flags, e.g. -use_value_profile=1).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 
 seconds=${1:?usage: fuzz/run.sh SECONDS [TARGET...]}
 shift
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_scene fuzz_trace_csv fuzz_mask fuzz_structure)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_scene fuzz_trace_csv fuzz_mask fuzz_structure fuzz_cytosim)
 build=${BUILD_FUZZ:-build-fuzz}
 data=${TUBULE_DATA_DIR:-../shared/data}
 read -r -a extra_flags <<<"${FUZZ_FLAGS:-}"
@@ -27,6 +27,7 @@ max_len() {
     fuzz_trace_csv) echo 4096 ;;
     fuzz_mask) echo 32768 ;;
     fuzz_structure) echo 65536 ;;
+    fuzz_cytosim) echo 8192 ;;
   esac
 }
 
@@ -75,6 +76,9 @@ for t in "${targets[@]}"; do
     mkdir -p "$build/seeds/$t"
     { printf 'p'; cat "$data/1tub.pdb"; } >"$build/seeds/$t/1tub.pdb"  # byte 0 'p': read as .pdb
     seeds+=("$build/seeds/$t")
+  fi
+  if [ "$t" = fuzz_cytosim ] && [ -d "$data/cytosim" ]; then
+    seeds+=("$data/cytosim")  # the real report (its SOURCES.md is one more text seed)
   fi
   log=$build/logs/$t.log
   echo "fuzz: $t for ${seconds}s (log: $log)"

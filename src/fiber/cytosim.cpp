@@ -306,6 +306,26 @@ double cytosim_frame_time(const CytosimReport& r, std::size_t k, const CytosimSe
   return t * s.time_scale;
 }
 
+namespace {
+
+double polyline_nm(const std::vector<DVec3>& p, double unit_nm) {
+  double L = 0.0;
+  for (std::size_t k = 1; k < p.size(); ++k) L += glm::length(p[k] - p[k - 1]) * unit_nm;
+  return L;
+}
+
+}  // namespace
+
+double cytosim_network_bytes(const CytosimReport& report, const CytosimSettings& s) {
+  double bytes = 0.0;
+  for (const CytosimFiberTrack& t : select_cytosim_classes(report, s.classes)) {
+    double longest = 0.0;
+    for (const CytosimFiberState& st : t.states) longest = std::max(longest, polyline_nm(st.points, s.unit_nm));
+    bytes += static_cast<double>(t.states.size() + 1) * (std::min(longest, kMaxCytosimFiberNm) / kFiberTableSpacingNm + 2.0) * 48.0;
+  }
+  return bytes;
+}
+
 FiberNetwork build_cytosim_network(const CytosimReport& report, const CytosimSettings& s) {
   FiberNetwork net;
   std::vector<CytosimFiberTrack> tracks = select_cytosim_classes(report, s.classes);
@@ -316,6 +336,11 @@ FiberNetwork build_cytosim_network(const CytosimReport& report, const CytosimSet
     std::vector<FiberLengthKey> keys;
     double longest = 0.0;
     for (const CytosimFiberState& st : track.states) {
+      if (const double L = polyline_nm(st.points, s.unit_nm); L > kMaxCytosimFiberNm)
+        throw InputError({report.file, st.line},
+                         fmt::format("fiber {} is {:.4g} um long in frame {}: more than a millimetre (is cytosim_unit_nm = "
+                                     "{:g} nm per report unit right?)",
+                                     track.id, L / 1000.0, report.frames[st.frame].number, s.unit_nm));
       std::vector<DVec3> p;
       for (const DVec3& q : st.points) {
         DVec3 x = q * s.unit_nm;

@@ -87,8 +87,16 @@ struct CytosimSettings {
 // The report time of frame k (its `% time`, else number x frame_interval_s), in scene seconds.
 double cytosim_frame_time(const CytosimReport& report, std::size_t k, const CytosimSettings& s);
 
+// Longest fiber build_cytosim_network takes: a millimetre, beyond any cell (a longer one is most likely a
+// wrong cytosim_unit_nm); it bounds a shape's arc-length table to 50,000 nodes.
+inline constexpr double kMaxCytosimFiberNm = 1e6;
+
 // The fibers over time and their lengths (FiberNetwork::lengths), fiber.id = its index; unbounded
-// compartment. Throws InputError for a report that gives no usable fiber.
+// compartment. Throws InputError for a report that gives no usable fiber, or a fiber longer than
+// kMaxCytosimFiberNm (at its line).
 FiberNetwork build_cytosim_network(const CytosimReport& report, const CytosimSettings& settings);
+// What build_cytosim_network will hold: every shape's table (48 bytes a node every 20 nm of the fiber's
+// longest length), for the scene's memory check.
+double cytosim_network_bytes(const CytosimReport& report, const CytosimSettings& settings);
 
 }  // namespace tubule

@@ -77,7 +77,12 @@ void validate_cytosim(const FiberNetworkParams& f, const SceneLocations& where, 
   const char* key = f.cytosim_report.empty() ? "fibers.source" : "fibers.cytosim_report";
   try {
     CytosimReport report = load_cytosim_report(f, where.file);
-    build_cytosim_network(report, cytosim_settings(f));
+    const double bytes = cytosim_network_bytes(report, cytosim_settings(f));
+    const std::size_t before = errors.size();
+    check_fits_memory(where, errors, "fibers.cytosim_report", fmt::format("\"{}\"", f.cytosim_report),
+                      fmt::format("{} fibers over {} frames", report.fibers.size(), report.frames.size()), bytes,
+                      "the report (fewer fibers, frames or classes: cytosim_classes)");
+    if (errors.size() == before) build_cytosim_network(report, cytosim_settings(f));
   } catch (const InputError& e) {
     for (const Diagnostic& d : e.diagnostics()) {
       // A problem inside a report keeps its own file:line after the key that names the report.
