@@ -3,7 +3,7 @@
 # 2020) into docs/gallery/SCENE.png and writes docs/gallery.md, each image beside its figure's caption
 # (paraphrased) and the scene file. Usage: scripts/gallery.sh BUILD_DIR. GALLERY_SIZE (default 480x270)
 # and GALLERY_SPP (default 8) trade quality for time; the defaults take seconds on 2 cores once tubule is built (3 s on 2026-12-16).
-# Scenes that read ../shared/data (PDB 1TUB) find it through TUBULE_DATA_DIR (default ../shared/data).
+# Scenes that read ../shared/data (PDB 1TUB, the Cytosim report) find it through TUBULE_DATA_DIR (default ../shared/data).
 set -euo pipefail
 build=${1:-build}
 size=${GALLERY_SIZE:-480x270}
@@ -51,6 +51,7 @@ entries=(
   "13b|fig13b-gdp|30|A microtubule with the GDP-bound beta-tubulins highlighted in blue, beyond the GTP cap and the hydrolysis region."
   "13c|fig09d-shrinking|60|The disassembly of a microtubule."
   "14|fig14-dna|60|The same framework on DNA: the interpolation between the wound (a) and the unwound (b) state."
+  "sim|cytosim-aster|30|Enhancing an existing simulation: the microtubules of a Cytosim aster (its report, scenes/cytosim-aster.toml) with the cap generator's tubulin at their ends, at the second report frame."
 )
 
 start=$(date +%s)

@@ -18,6 +18,10 @@ packages=(
   xvfb xauth xdotool x11-apps imagemagick
   # exports, and the real clients that read them in the tests (Blender imports the .glb, PyMOL the PDB/mmCIF)
   libtinygltf-dev blender pymol
+  # the Simularium viewer's file reader runs under Node (tests/clients/simularium_viewer.sh installs it with
+  # npm, which this machine's nodejs carries; Debian's own npm package is not asked for: it conflicts with
+  # a NodeSource nodejs, and without npm the test is skipped)
+  nodejs
 )
 
 missing=()
