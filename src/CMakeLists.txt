@@ -10,7 +10,7 @@ endfunction()
 
 tubule_layer(core
   SOURCES core/transform.cpp core/noise.cpp core/atomic_file.cpp core/parallel.cpp core/strings.cpp core/error.cpp
-          core/stream_copy.cpp
+          core/stream_copy.cpp core/statistics.cpp
   DEPS glm::glm fmt::fmt TBB::tbb)
 target_compile_definitions(tubule_core PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL)
 
@@ -23,7 +23,7 @@ tubule_layer(assembly
   DEPS tubule::anim)
 
 tubule_layer(dynamics
-  SOURCES dynamics/length_track.cpp dynamics/trace_csv.cpp dynamics/instability.cpp dynamics/fit.cpp
+  SOURCES dynamics/length_track.cpp dynamics/trace_csv.cpp dynamics/instability.cpp dynamics/fit.cpp dynamics/fit_input.cpp
           dynamics/trace_svg.cpp
   DEPS tubule::anim)
 

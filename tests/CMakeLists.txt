@@ -7,6 +7,7 @@ add_executable(tubule_tests
   scene_test.cpp
   cli_test.cpp
   dynamics_test.cpp
+  fit_test.cpp
   cap_test.cpp
   cap_scene_test.cpp
   fiber_spline_test.cpp

@@ -111,7 +111,15 @@ TEST(CapScenes, SimulateThenFitFromTheCommandLine) {
   EXPECT_EQ(t.points.size(), 7201u);
   RunResult f = run("fit " + csv.string() + " --json");
   ASSERT_EQ(f.status, 0) << f.output;
-  EXPECT_NE(f.output.find("\"catastrophe_per_s\": 0.04"), std::string::npos) << f.output;  // 0.05 within 15%
+  // The four rates within 15 % (the JSON's numbers, read back).
+  auto number = [&](const std::string& key) {
+    std::size_t at = f.output.find("\"" + key + "\": ");
+    return at == std::string::npos ? -1.0 : std::stod(f.output.substr(at + key.size() + 4));
+  };
+  EXPECT_NEAR(number("growth_um_per_min"), 6.0, 0.9) << f.output;
+  EXPECT_NEAR(number("shrink_um_per_min"), 18.0, 2.7) << f.output;
+  EXPECT_NEAR(number("catastrophe_per_s"), 0.05, 0.0075) << f.output;
+  EXPECT_NEAR(number("rescue_per_s"), 0.1, 0.015) << f.output;
   RunResult bad = run("simulate --growth-um-per-min 6 --shrink-um-per-min 18 --catastrophe-per-s -1 --rescue-per-s 0.1");
   EXPECT_NE(bad.status, 0);  // CLI11's ValidationError: the option's own range
   EXPECT_NE(bad.output.find("--catastrophe-per-s: -1 is out of range: allowed 0 to 1000"), std::string::npos)

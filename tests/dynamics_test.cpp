@@ -232,41 +232,6 @@ TEST(Instability, MaxLengthStallsGrowthUntilACatastrophe) {
   EXPECT_TRUE(stalled);
 }
 
-TEST(Fit, RecoversTheFourParametersOfATwoHourTrace) {
-  InstabilityParams p;
-  p.growth_um_per_min = 6.0;
-  p.shrink_um_per_min = 18.0;
-  p.catastrophe_per_s = 0.05;
-  p.rescue_per_s = 0.1;
-  p.initial_length_um = 5.0;
-  RandomStream rng(2020, 0, 0, Purpose::Dynamics);
-  LengthTrace exact = simulate_instability(p, 7200.0, rng);
-  LengthTrace sampled = sample_trace(exact, 1.0);
-  sampled.phases.clear();  // the fit sees lengths only, as from a microscope
-  FitResult r = fit_instability(sampled);
-  EXPECT_NEAR(r.growth_um_per_min, p.growth_um_per_min, 0.15 * p.growth_um_per_min);
-  EXPECT_NEAR(r.shrink_um_per_min, p.shrink_um_per_min, 0.15 * p.shrink_um_per_min);
-  EXPECT_NEAR(r.catastrophe_per_s, p.catastrophe_per_s, 0.15 * p.catastrophe_per_s);
-  EXPECT_NEAR(r.rescue_per_s, p.rescue_per_s, 0.15 * p.rescue_per_s);
-  EXPECT_GT(r.catastrophes, 100);
-  // The exact trace fits at least as well.
-  FitResult e = fit_instability(exact);
-  EXPECT_NEAR(e.growth_um_per_min, p.growth_um_per_min, 1e-6);
-  EXPECT_NEAR(e.catastrophe_per_s, p.catastrophe_per_s, 0.15 * p.catastrophe_per_s);
-  EXPECT_NEAR(e.rescue_per_s, p.rescue_per_s, 0.15 * p.rescue_per_s);
-  std::string json = fit_result_json(r);
-  EXPECT_NE(json.find("\"catastrophe_per_s\""), std::string::npos);
-}
-
-TEST(Fit, TracesThatCannotBeFittedSaySo) {
-  LengthTrace grow;
-  grow.points = {{0, 0}, {1, 1}, {2, 2}};
-  EXPECT_THROW(fit_instability(grow), InputError);
-  LengthTrace two;
-  two.points = {{0, 0}, {1, 1}};
-  EXPECT_THROW(fit_instability(two), InputError);
-}
-
 TEST(Hydrolysis, GtpCapThenARegionThenGdpAndNoCapWhenShrinking) {
   HydrolysisProfile h{100.0, 50.0};
   EXPECT_EQ(beta_nucleotide(0.0, false, h, 0.5f), Nucleotide::Gtp);

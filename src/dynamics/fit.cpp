@@ -1,179 +1,631 @@
 #include "dynamics/fit.h"
 
 #include "core/error.h"
+#include "core/parallel.h"
+#include "core/random.h"
+#include "dynamics/instability.h"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <queue>
 #include <vector>
 
 namespace tubule {
 namespace {
 
-struct Interval {
-  double dt = 0.0;
-  double dl = 0.0;
-  GrowthPhase cls = GrowthPhase::Paused;
-  std::size_t run = 0;
-};
+constexpr double kNoiseFloorUm = 1e-5;  // 10 pm: below any measurement, above the rounding of a CSV
+// A pause lasts at least this long (or 3 sampling intervals): shorter still stretches are mostly the
+// rounded corner of a switch under the noise, and the fit would count them as pauses before catastrophes.
+constexpr double kMinPauseS = 10.0;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-struct Run {
-  GrowthPhase cls = GrowthPhase::Paused;
-  std::size_t first = 0, last = 0;  // intervals
-  double change_um = 0.0;
-};
+// --- The noise model -------------------------------------------------------------------------------
 
-std::vector<Run> make_runs(std::vector<Interval>& iv) {
-  std::vector<Run> runs;
-  for (std::size_t k = 0; k < iv.size(); ++k) {
-    if (runs.empty() || runs.back().cls != iv[k].cls) runs.push_back({iv[k].cls, k, k, 0.0});
-    runs.back().last = k;
-    runs.back().change_um += iv[k].dl;
-    iv[k].run = runs.size() - 1;
+// SD of the tip position from the scatter of each point about the line through its two neighbours:
+// for white noise, y_i - ((1 - w) y_{i-1} + w y_{i+1}) has variance sigma^2 (1 + w^2 + (1 - w)^2). The
+// median absolute value (x 1.4826, the normal's MAD factor) ignores the points at switches, which are
+// few in a trace sampled several times per run.
+double estimate_noise_um(const std::vector<TracePoint>& p) {
+  std::vector<double> r;
+  for (std::size_t i = 1; i + 1 < p.size(); ++i) {
+    double span = p[i + 1].t_s - p[i - 1].t_s;
+    double w = (p[i].t_s - p[i - 1].t_s) / span;
+    double predicted = (1.0 - w) * p[i - 1].length_um + w * p[i + 1].length_um;
+    r.push_back(std::abs(p[i].length_um - predicted) / std::sqrt(1.0 + w * w + (1.0 - w) * (1.0 - w)));
   }
-  return runs;
+  if (r.empty()) return kNoiseFloorUm;
+  auto mid = r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2);
+  std::nth_element(r.begin(), mid, r.end());
+  return std::max(kNoiseFloorUm, 1.4826 * *mid);
+}
+
+double median_interval_s(const std::vector<TracePoint>& p) {
+  std::vector<double> dt;
+  for (std::size_t i = 1; i < p.size(); ++i) dt.push_back(p[i].t_s - p[i - 1].t_s);
+  auto mid = dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2);
+  std::nth_element(dt.begin(), mid, dt.end());
+  return *mid;
+}
+
+// --- Breakpoints by bottom-up merging --------------------------------------------------------------
+
+// Squared residuals of the points strictly between a and b about the chord through them.
+double chord_cost(const std::vector<TracePoint>& p, std::size_t a, std::size_t b) {
+  double slope = (p[b].length_um - p[a].length_um) / (p[b].t_s - p[a].t_s), sum = 0.0;
+  for (std::size_t k = a + 1; k < b; ++k) {
+    double r = p[k].length_um - p[a].length_um - slope * (p[k].t_s - p[a].t_s);
+    sum += r * r;
+  }
+  return sum;
+}
+
+// Indices of the samples kept as breakpoints (the first and the last always).
+std::vector<std::size_t> bottom_up_breakpoints(const std::vector<TracePoint>& p, double max_cost) {
+  const std::size_t n = p.size();
+  std::vector<std::size_t> prev(n), next(n);
+  std::vector<double> seg(n, 0.0);  // chord cost from a knot to the next
+  std::vector<std::uint32_t> version(n, 0);
+  std::vector<bool> alive(n, true);
+  for (std::size_t k = 0; k < n; ++k) {
+    prev[k] = k == 0 ? 0 : k - 1;
+    next[k] = k + 1;
+  }
+  struct Entry {
+    double cost;
+    std::size_t knot;
+    std::uint32_t version;
+    bool operator>(const Entry& o) const { return cost != o.cost ? cost > o.cost : knot > o.knot; }
+  };
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
+  auto removal_cost = [&](std::size_t k) { return chord_cost(p, prev[k], next[k]) - seg[prev[k]] - seg[k]; };
+  for (std::size_t k = 1; k + 1 < n; ++k) heap.push({removal_cost(k), k, 0});
+  while (!heap.empty()) {
+    Entry e = heap.top();
+    heap.pop();
+    if (!alive[e.knot] || e.version != version[e.knot]) continue;
+    if (e.cost > max_cost) break;
+    std::size_t a = prev[e.knot], b = next[e.knot];
+    alive[e.knot] = false;
+    next[a] = b;
+    prev[b] = a;
+    seg[a] = chord_cost(p, a, b);
+    for (std::size_t k : {a, b}) {
+      if (k == 0 || k == n - 1) continue;
+      heap.push({removal_cost(k), k, ++version[k]});
+    }
+  }
+  std::vector<std::size_t> knots;
+  for (std::size_t k = 0; k < n; k = next[k]) knots.push_back(k);
+  return knots;
+}
+
+// --- The continuous piecewise-linear fit ------------------------------------------------------------
+
+// Least-squares knot values for knots at times T (the hat-function basis makes the normal equations
+// tridiagonal; solved by the Thomas algorithm). Every knot has a sample in its support.
+std::vector<double> fit_knot_values(const std::vector<TracePoint>& p, const std::vector<double>& T) {
+  const std::size_t m = T.size();
+  std::vector<double> diag(m, 0.0), off(m, 0.0), rhs(m, 0.0);  // off[j] couples j and j + 1
+  std::size_t j = 0;
+  for (const TracePoint& q : p) {
+    while (j + 2 < m && q.t_s > T[j + 1]) ++j;
+    double w = std::clamp((q.t_s - T[j]) / (T[j + 1] - T[j]), 0.0, 1.0);
+    diag[j] += (1 - w) * (1 - w);
+    diag[j + 1] += w * w;
+    off[j] += w * (1 - w);
+    rhs[j] += (1 - w) * q.length_um;
+    rhs[j + 1] += w * q.length_um;
+  }
+  for (double& d : diag) d += 1e-12;  // a knot whose samples all sit on its neighbours stays defined
+  std::vector<double> c(m, 0.0), v(m, 0.0);
+  double denom = diag[0];
+  c[0] = off[0] / denom;
+  v[0] = rhs[0] / denom;
+  for (std::size_t k = 1; k < m; ++k) {
+    denom = diag[k] - off[k - 1] * c[k - 1];
+    c[k] = k + 1 < m ? off[k] / denom : 0.0;
+    v[k] = (rhs[k] - off[k - 1] * v[k - 1]) / denom;
+  }
+  for (std::size_t k = m - 1; k-- > 0;) v[k] -= c[k] * v[k + 1];
+  return v;
+}
+
+struct Segment {
+  GrowthPhase phase = GrowthPhase::Paused;
+  bool is_short = false;  // neither an event nor long enough for a pause: to be merged
+};
+
+class TraceSegmenter {
+ public:
+  TraceSegmenter(const std::vector<TracePoint>& p, double noise, const FitOptions& o)
+      : p_(p), noise_(noise), interval_s_(median_interval_s(p)) {
+    double n = static_cast<double>(p.size());
+    penalty_ = (o.penalty > 0 ? o.penalty : 2.0 * std::log(n) + 4.0) * noise * noise;
+    min_event_ = o.min_event_um > 0 ? o.min_event_um : 3.0 * noise;
+    min_pause_ = o.min_pause_s > 0 ? o.min_pause_s : std::max(kMinPauseS, 3.0 * interval_s_);
+    pause_speed_ = o.pause_um_per_min / 60.0;
+  }
+
+  std::vector<DynamicsEvent> run() {
+    knots_ = bottom_up_breakpoints(p_, penalty_);
+    refit();
+    // Classify and merge until every segment is an event or a pause unlike its neighbours.
+    for (std::size_t pass = 0; pass < p_.size(); ++pass) {
+      std::vector<Segment> s = classify();
+      std::vector<bool> remove(knots_.size(), false);
+      bool any = false;
+      for (std::size_t j = 0; j < s.size(); ++j) {
+        if (s[j].is_short && s.size() > 1) {
+          // Merge into the side whose removal leaves the smaller residual; the trace's ends stay.
+          std::size_t left = j, right = j + 1, pick;
+          if (left == 0) pick = right;
+          else if (right == knots_.size() - 1) pick = left;
+          else pick = merged_cost(left) <= merged_cost(right) ? left : right;
+          if (!remove[pick] && !(pick > 0 && remove[pick - 1])) {
+            remove[pick] = true;
+            any = true;
+            ++j;  // the next segment changes too: leave it to the next pass
+          }
+        } else if (j + 1 < s.size() && !s[j + 1].is_short && s[j].phase == s[j + 1].phase && !remove[j]) {
+          remove[j + 1] = true;
+          any = true;
+        }
+      }
+      if (!any) break;
+      std::vector<std::size_t> kept;
+      for (std::size_t j = 0; j < knots_.size(); ++j)
+        if (!remove[j]) kept.push_back(knots_[j]);
+      knots_ = std::move(kept);
+      refit();
+    }
+    refine_switch_times();
+    std::vector<Segment> s = classify();
+    std::vector<DynamicsEvent> events;
+    for (std::size_t j = 0; j < s.size(); ++j) {
+      DynamicsEvent e;
+      e.phase = s[j].is_short ? GrowthPhase::Paused : s[j].phase;
+      e.t0_s = times_[j];
+      e.t1_s = times_[j + 1];
+      e.l0_um = std::max(0.0, values_[j]);
+      e.l1_um = std::max(0.0, values_[j + 1]);
+      events.push_back(e);
+    }
+    return events;
+  }
+
+ private:
+  void refit() {
+    times_.clear();
+    for (std::size_t k : knots_) times_.push_back(p_[k].t_s);
+    values_ = fit_knot_values(p_, times_);
+  }
+
+  std::vector<Segment> classify() const {
+    std::vector<Segment> s(times_.size() - 1);
+    for (std::size_t j = 0; j < s.size(); ++j) {
+      double change = values_[j + 1] - values_[j], duration = times_[j + 1] - times_[j];
+      if (std::abs(change) < min_event_) {
+        s[j].phase = GrowthPhase::Paused;
+        s[j].is_short = duration < min_pause_;
+      } else if (std::abs(change) <= pause_speed_ * duration) {
+        s[j].phase = GrowthPhase::Paused;
+      } else {
+        s[j].phase = change > 0 ? GrowthPhase::Growing : GrowthPhase::Shrinking;
+      }
+    }
+    return s;
+  }
+
+  // Residuals of the samples around knot j about the line joining its neighbours' values.
+  double merged_cost(std::size_t j) const {
+    double t0 = times_[j - 1], t1 = times_[j + 1], sum = 0.0;
+    for (auto q = samples_from(t0); q != p_.end() && q->t_s <= t1; ++q) {
+      double line = values_[j - 1] + (values_[j + 1] - values_[j - 1]) * (q->t_s - t0) / (t1 - t0);
+      sum += (q->length_um - line) * (q->length_um - line);
+    }
+    return sum;
+  }
+
+  std::vector<TracePoint>::const_iterator samples_from(double t) const {
+    return std::lower_bound(p_.begin(), p_.end(), t, [](const TracePoint& q, double x) { return q.t_s < x; });
+  }
+
+  // Each switch moves between the samples around it (keeping its neighbours' values) to where the two
+  // lines fit best: a switch falls between samples, and its time sets the time spent in each phase.
+  void refine_switch_times() {
+    for (std::size_t j = 1; j + 1 < times_.size(); ++j) {
+      std::size_t k = knots_[j];
+      double lo = std::max(p_[k - 1].t_s, times_[j - 1]), hi = std::min(p_[k + 1].t_s, times_[j + 1]);
+      double margin = 1e-6 * (hi - lo);
+      lo += margin;
+      hi -= margin;
+      if (!(hi > lo)) continue;
+      auto first = samples_from(times_[j - 1]);
+      auto last = std::upper_bound(p_.begin(), p_.end(), times_[j + 1], [](double t, const TracePoint& q) { return t < q.t_s; });
+      double ta = times_[j - 1], va = values_[j - 1], tb = times_[j + 1], vb = values_[j + 1];
+      // For a switch at tau the model is A(t) + v B(t), linear in the switch's value v.
+      auto fit_at = [&](double tau, double& v) {
+        double sbb = 0.0, sby = 0.0;
+        for (auto q = first; q != last; ++q) {
+          double a, b;
+          if (q->t_s <= tau) { double w = (q->t_s - ta) / (tau - ta); a = (1 - w) * va; b = w; }
+          else { double w = (q->t_s - tau) / (tb - tau); a = w * vb; b = 1 - w; }
+          sbb += b * b;
+          sby += b * (q->length_um - a);
+        }
+        v = sbb > 0 ? sby / sbb : values_[j];
+        double rss = 0.0;
+        for (auto q = first; q != last; ++q) {
+          double m = q->t_s <= tau ? va + (v - va) * (q->t_s - ta) / (tau - ta) : v + (vb - v) * (q->t_s - tau) / (tb - tau);
+          rss += (q->length_um - m) * (q->length_um - m);
+        }
+        return rss;
+      };
+      // Golden-section search (the residual is unimodal in tau between two samples for a clean switch;
+      // where it is not, the search still ends no worse than the sample it started from).
+      const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+      double a = lo, b = hi, c = b - g * (b - a), d = a + g * (b - a), vc, vd;
+      double fc = fit_at(c, vc), fd = fit_at(d, vd);
+      for (int it = 0; it < 40; ++it) {
+        if (fc < fd) { b = d; d = c; fd = fc; c = b - g * (b - a); fc = fit_at(c, vc); }
+        else { a = c; c = d; fc = fd; d = a + g * (b - a); fd = fit_at(d, vd); }
+      }
+      double v0, tau = 0.5 * (a + b);
+      double f0 = fit_at(times_[j], v0), v1, f1 = fit_at(tau, v1);
+      if (f1 < f0) {
+        times_[j] = tau;
+        values_[j] = v1;
+      } else {
+        values_[j] = v0;
+      }
+    }
+  }
+
+  const std::vector<TracePoint>& p_;
+  double noise_, interval_s_;
+  double penalty_ = 0.0, min_event_ = 0.0, min_pause_ = 0.0, pause_speed_ = 0.0;
+  std::vector<std::size_t> knots_;
+  std::vector<double> times_, values_;
+};
+
+// Robust SD of the samples about the fitted runs, leaving out the samples next to a switch (where the
+// fit is least sure). 0 when too few samples remain.
+double residual_noise_um(const std::vector<TracePoint>& p, const std::vector<DynamicsEvent>& events) {
+  std::vector<double> r;
+  std::size_t e = 0;
+  for (std::size_t i = 1; i + 1 < p.size(); ++i) {
+    double t = p[i].t_s;
+    while (e + 1 < events.size() && t > events[e].t1_s) ++e;
+    const DynamicsEvent& ev = events[e];
+    if (p[i - 1].t_s <= ev.t0_s || p[i + 1].t_s >= ev.t1_s) continue;  // a neighbour lies past a switch
+    double model = ev.l0_um + ev.change_um() * (t - ev.t0_s) / ev.duration_s();
+    r.push_back(std::abs(p[i].length_um - model));
+  }
+  if (r.size() < 10) return 0.0;
+  auto mid = r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2);
+  std::nth_element(r.begin(), mid, r.end());
+  return std::max(kNoiseFloorUm, 1.4826 * *mid);
+}
+
+// --- Estimates -----------------------------------------------------------------------------------
+
+// A speed as the ratio of the runs' total change to their total time; its interval from the spread of
+// each run's change about (speed x its time), n / (n - 1) x the sum of squares (Cochran 1977, ratio
+// estimator), with Student's t on n - 1 degrees of freedom.
+RateEstimate speed_estimate(const std::vector<DynamicsEvent>& runs, double confidence) {
+  RateEstimate e;
+  double change = 0.0, time = 0.0;
+  for (const auto& r : runs) {
+    change += std::abs(r.change_um());
+    time += r.duration_s();
+  }
+  if (!(time > 0)) return e;
+  double v = change / time;
+  e.value = v * 60.0;
+  std::size_t n = runs.size();
+  if (n < 2) {
+    e.ci = {kNaN, kNaN};
+    return e;
+  }
+  double ss = 0.0;
+  for (const auto& r : runs) {
+    double d = std::abs(r.change_um()) - v * r.duration_s();
+    ss += d * d;
+  }
+  double se = std::sqrt(static_cast<double>(n) / static_cast<double>(n - 1) * ss) / time;
+  double t = student_t_quantile(0.5 + 0.5 * confidence, static_cast<double>(n - 1));
+  e.ci = {std::max(0.0, v - t * se) * 60.0, (v + t * se) * 60.0};
+  return e;
+}
+
+RateEstimate poisson_estimate(std::int64_t events, double exposure, double confidence) {
+  RateEstimate e;
+  if (!(exposure > 0)) {
+    e.ci = {kNaN, kNaN};
+    return e;
+  }
+  e.value = static_cast<double>(events) / exposure;
+  e.ci = poisson_rate_interval(events, exposure, confidence);
+  return e;
+}
+
+std::string json_number(double x) { return std::isfinite(x) ? fmt::format("{:.6g}", x) : "null"; }
+std::string text_interval(const Interval& i, const char* fmt_spec) {
+  if (!std::isfinite(i.low) || !std::isfinite(i.high)) return "(no interval: one run)";
+  return fmt::format(fmt::runtime(std::string("[{:") + fmt_spec + "}, {:" + fmt_spec + "}]"), i.low, i.high);
 }
 
 }  // namespace
 
-FitResult fit_instability(const LengthTrace& trace, const FitOptions& options, const std::string& source) {
-  const auto& pts = trace.points;
-  if (pts.size() < 3) throw InputError({source}, fmt::format("a fit needs at least 3 points, the trace has {}", pts.size()));
-  const double pause = options.pause_um_per_min / 60.0;
-  std::vector<Interval> iv(pts.size() - 1);
-  for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
-    iv[k].dt = pts[k + 1].t_s - pts[k].t_s;
-    iv[k].dl = pts[k + 1].length_um - pts[k].length_um;
-    double slope = iv[k].dt > 0 ? iv[k].dl / iv[k].dt : 0.0;
-    iv[k].cls = slope > pause ? GrowthPhase::Growing : (slope < -pause ? GrowthPhase::Shrinking : GrowthPhase::Paused);
-  }
-  std::vector<Run> runs = make_runs(iv);
-  if (options.min_excursion_um > 0.0) {
-    // Small excursions are noise: give them the class of the run before and merge.
-    for (std::size_t r = 1; r < runs.size(); ++r) {
-      if (std::abs(runs[r].change_um) < options.min_excursion_um && runs[r].cls != GrowthPhase::Paused)
-        for (std::size_t k = runs[r].first; k <= runs[r].last; ++k) iv[k].cls = runs[r - 1].cls;
+FittedMicrotubule segment_trace(const LengthTrace& trace, const FitOptions& options, const std::string& id) {
+  FittedMicrotubule mt;
+  mt.id = id;
+  mt.data = trace.points;
+  if (mt.data.size() < 3) return mt;
+  mt.noise_estimated = !(options.noise_um > 0);
+  mt.noise_um = mt.noise_estimated ? estimate_noise_um(mt.data) : options.noise_um;
+  mt.events = TraceSegmenter(mt.data, mt.noise_um, options).run();
+  if (mt.noise_estimated) {
+    // Once more with the noise of the samples about the fit (the neighbour estimate counts some of the
+    // switches, more so the sparser the sampling).
+    double refined = residual_noise_um(mt.data, mt.events);
+    if (refined > 0 && std::abs(refined - mt.noise_um) > 0.02 * mt.noise_um) {
+      mt.noise_um = refined;
+      mt.events = TraceSegmenter(mt.data, mt.noise_um, options).run();
     }
-    runs = make_runs(iv);
   }
+  return mt;
+}
 
-  // Speeds from the intervals wholly inside runs (both neighbours in the same run).
-  auto speed = [&](GrowthPhase cls) {
-    double dl = 0.0, dt = 0.0, dl_all = 0.0, dt_all = 0.0;
-    for (std::size_t k = 0; k < iv.size(); ++k) {
-      if (iv[k].cls != cls) continue;
-      dl_all += iv[k].dl;
-      dt_all += iv[k].dt;
-      const Run& r = runs[iv[k].run];
-      if (k == r.first || k == r.last) continue;
-      dl += iv[k].dl;
-      dt += iv[k].dt;
-    }
-    if (dt > 0.0) return std::abs(dl / dt);
-    return dt_all > 0.0 ? std::abs(dl_all / dt_all) : 0.0;
-  };
-  double vg = speed(GrowthPhase::Growing), vs = speed(GrowthPhase::Shrinking);
-  if (vg <= 0.0) throw InputError({source}, "the trace never grows: no growth speed or catastrophe frequency to fit");
-  if (vs <= 0.0) throw InputError({source}, "the trace never shrinks: no shrink speed or rescue frequency to fit");
-  auto signed_speed = [&](GrowthPhase cls) {
-    return cls == GrowthPhase::Growing ? vg : (cls == GrowthPhase::Shrinking ? -vs : 0.0);
-  };
-
-  // Pauses long enough to be pauses (two or more intervals); a single flat interval is usually a switch.
-  bool has_pauses = false;
-  for (const Run& r : runs) has_pauses = has_pauses || (r.cls == GrowthPhase::Paused && r.last > r.first);
+FitResult estimate_rates(const std::vector<FittedMicrotubule>& microtubules, const FitOptions& options,
+                         const std::string& source) {
   FitResult res;
-  res.samples = static_cast<std::int64_t>(pts.size());
-  auto add_time = [&](GrowthPhase cls, double dt) {
-    if (cls == GrowthPhase::Growing) res.time_growing_s += dt;
-    else if (cls == GrowthPhase::Shrinking) res.time_shrinking_s += dt;
-    else res.time_paused_s += dt;
-  };
-  // Times: an interval at a run edge is split between its class and the neighbouring run's class.
-  for (std::size_t k = 0; k < iv.size(); ++k) {
-    const Run& r = runs[iv[k].run];
-    std::size_t ri = iv[k].run;
-    const Run* other = nullptr;
-    if (k == r.first && ri > 0) other = &runs[ri - 1];
-    else if (k == r.last && ri + 1 < runs.size()) other = &runs[ri + 1];
-    if (!other) {
-      // Inside a run: a slope well short of the run's speed hides a switch there and back, shorter than
-      // the sampling interval (a catastrophe and a rescue inside one growth interval, or the reverse).
-      if (options.hidden_switches && iv[k].cls != GrowthPhase::Paused && iv[k].dt > 0.0) {
-        GrowthPhase opp = iv[k].cls == GrowthPhase::Growing ? GrowthPhase::Shrinking : GrowthPhase::Growing;
-        double va = signed_speed(iv[k].cls), vb = signed_speed(opp);
-        double a = std::clamp((iv[k].dl - vb * iv[k].dt) / (va - vb), 0.0, iv[k].dt);
-        if (iv[k].dt - a > options.hidden_fraction * iv[k].dt) {
-          add_time(iv[k].cls, a);
-          add_time(opp, iv[k].dt - a);
+  res.confidence = options.confidence;
+  res.pause_um_per_min = options.pause_um_per_min;
+  std::vector<DynamicsEvent> growth, shrink;
+  std::int64_t completed_pauses = 0;
+  double noise_sum = 0.0;
+  for (const FittedMicrotubule& mt : microtubules) {
+    ++res.microtubules;
+    res.samples += static_cast<std::int64_t>(mt.data.size());
+    noise_sum += mt.noise_um;
+    res.noise_estimated = res.noise_estimated || mt.noise_estimated;
+    const double nucleation = options.nucleation_um > 0 ? options.nucleation_um : std::max(0.05, 2.0 * mt.noise_um);
+    res.nucleation_um = std::max(res.nucleation_um, nucleation);
+    const DynamicsEvent* last_moving = nullptr;
+    const DynamicsEvent* previous = nullptr;
+    double lowest_since_moving = std::numeric_limits<double>::infinity();
+    for (const DynamicsEvent& e : mt.events) {
+      if (previous && e.t0_s > previous->t1_s) res.time_unobserved_s += e.t0_s - previous->t1_s;
+      if (e.phase == GrowthPhase::Paused) {
+        // A wait at the seed (zero length) is not a pause of a microtubule.
+        bool at_seed = std::max(e.l0_um, e.l1_um) <= nucleation;
+        if (!at_seed) {
+          res.time_paused_s += e.duration_s();
+          if (previous && previous->phase != GrowthPhase::Paused) ++res.pauses;
+          if (&e != &mt.events.back()) ++completed_pauses;
+        }
+        lowest_since_moving = std::min({lowest_since_moving, e.l0_um, e.l1_um});
+        previous = &e;
+        continue;
+      }
+      (e.phase == GrowthPhase::Growing ? growth : shrink).push_back(e);
+      (e.phase == GrowthPhase::Growing ? res.time_growing_s : res.time_shrinking_s) += e.duration_s();
+      if (last_moving && last_moving->phase != e.phase) {
+        if (e.phase == GrowthPhase::Shrinking) {
           ++res.catastrophes;
-          // The lowest the end can have reached: all of the shrinking first.
-          double shrink_s = iv[k].cls == GrowthPhase::Shrinking ? a : iv[k].dt - a;
-          if (pts[k].length_um - vs * shrink_s <= options.nucleation_um) ++res.nucleations;
-          else ++res.rescues;
-          continue;
+        } else {
+          double at = std::min({lowest_since_moving, last_moving->l1_um, e.l0_um});
+          ++(at <= nucleation ? res.nucleations : res.rescues);
         }
       }
-      add_time(iv[k].cls, iv[k].dt);
-      continue;
+      last_moving = &e;
+      previous = &e;
+      lowest_since_moving = std::numeric_limits<double>::infinity();
     }
-    double va = signed_speed(iv[k].cls), vb = signed_speed(other->cls);
-    double a = va != vb ? std::clamp((iv[k].dl - vb * iv[k].dt) / (va - vb), 0.0, iv[k].dt) : iv[k].dt;
-    add_time(iv[k].cls, a);
-    add_time(other->cls, iv[k].dt - a);
   }
-
-  // Switches between moving runs (pauses in between are skipped).
-  const Run* last_moving = nullptr;
-  for (const Run& r : runs) {
-    if (r.cls == GrowthPhase::Paused) continue;
-    if (last_moving && last_moving->cls != r.cls) {
-      if (r.cls == GrowthPhase::Shrinking) {
-        ++res.catastrophes;
-      } else {
-        // Length at the switch: the lowest sample around it, or the meeting point of the two lines.
-        // Length at the switch: the lowest sample from the last shrinking interval to the first growing
-        // one, or lower where an interval holds the switch (shrinking first, then growing).
-        double lmin = std::numeric_limits<double>::infinity();
-        for (std::size_t k = last_moving->last; k <= r.first; ++k) {
-          const Interval& in = iv[k];
-          double b = std::clamp((vg * in.dt - in.dl) / (vg + vs), 0.0, in.dt);  // shrinking part
-          lmin = std::min({lmin, pts[k].length_um, pts[k + 1].length_um, pts[k].length_um - vs * b});
-        }
-        if (lmin <= options.nucleation_um) ++res.nucleations;
-        else ++res.rescues;
-      }
-    }
-    last_moving = &r;
+  res.noise_um = microtubules.empty() ? 0.0 : noise_sum / static_cast<double>(microtubules.size());
+  res.min_event_um = options.min_event_um > 0 ? options.min_event_um : 3.0 * res.noise_um;
+  res.growth_runs = static_cast<std::int64_t>(growth.size());
+  res.shrink_runs = static_cast<std::int64_t>(shrink.size());
+  if (growth.empty())
+    throw InputError({source}, "no growth was found: no growth speed or catastrophe frequency to fit (is the "
+                               "noise, or --min-event-um, larger than the runs?)");
+  if (shrink.empty())
+    throw InputError({source}, "no shrinkage was found: no shrink speed or rescue frequency to fit (is the "
+                               "noise, or --min-event-um, larger than the runs?)");
+  res.growth_um_per_min = speed_estimate(growth, options.confidence);
+  res.shrink_um_per_min = speed_estimate(shrink, options.confidence);
+  res.catastrophe_per_s = poisson_estimate(res.catastrophes, res.time_growing_s, options.confidence);
+  res.rescue_per_s = poisson_estimate(res.rescues, res.time_shrinking_s, options.confidence);
+  res.pause_per_s = poisson_estimate(res.pauses, res.time_growing_s + res.time_shrinking_s, options.confidence);
+  if (completed_pauses > 0) {
+    res.pause_mean_s.value = res.time_paused_s / static_cast<double>(completed_pauses);
+    res.pause_mean_s.ci = exponential_mean_interval(completed_pauses, res.time_paused_s, options.confidence);
+  } else {
+    res.pause_mean_s.ci = {kNaN, kNaN};
   }
-  res.growth_um_per_min = vg * 60.0;
-  res.shrink_um_per_min = vs * 60.0;
-  res.catastrophe_per_s = res.time_growing_s > 0 ? static_cast<double>(res.catastrophes) / res.time_growing_s : 0.0;
-  res.rescue_per_s = res.time_shrinking_s > 0 ? static_cast<double>(res.rescues) / res.time_shrinking_s : 0.0;
   return res;
 }
 
+SamplingModel sampling_model(const FittedMicrotubule& mt) {
+  if (mt.data.size() < 2) return {};
+  return {mt.data.back().t_s - mt.data.front().t_s, median_interval_s(mt.data), mt.noise_um, mt.data.front().length_um};
+}
+
+FitResult correct_for_detection(const FitResult& found, const std::vector<SamplingModel>& sampling,
+                                const FitOptions& options) {
+  auto rates = [](FitResult& r) {
+    return std::array<RateEstimate*, 6>{&r.growth_um_per_min, &r.shrink_um_per_min, &r.catastrophe_per_s,
+                                        &r.rescue_per_s,      &r.pause_per_s,       &r.pause_mean_s};
+  };
+  FitResult out = found;
+  std::array<double, 6> target{}, theta{};
+  for (std::size_t k = 0; k < 6; ++k) target[k] = theta[k] = rates(out)[k]->value;
+  // Round 0 runs without pauses, to see how many the fit makes where there are none (of slow stretches
+  // under the noise). Found pauses within twice that are taken for such (the rate is reported as 0, its
+  // upper bound as found); more are real, and the simulations keep them as found (uncorrected).
+  theta[4] = 0.0;
+  bool pauses_real = false;
+  // Enough simulated histories to see kSimulatedSwitches catastrophes (the correction's own sampling
+  // error is then ~2 %, well inside the intervals), within kMaxSimulatedSamples samples per round.
+  constexpr double kSimulatedSwitches = 3000.0, kMaxSimulatedSamples = 3e6;
+  constexpr std::uint64_t kSeed = 1993;  // fixed: the same data always give the same correction
+  double samples_per_replica = 0.0;
+  for (const SamplingModel& m : sampling) samples_per_replica += m.interval_s > 0 ? m.duration_s / m.interval_s + 1 : 0;
+  if (!(samples_per_replica > 0)) return out;
+  double want = std::max(4.0, kSimulatedSwitches / std::max<double>(1.0, static_cast<double>(found.catastrophes)));
+  auto replicas = static_cast<std::size_t>(std::ceil(std::clamp(want, 1.0, kMaxSimulatedSamples / samples_per_replica)));
+  FitOptions inner = options;
+  inner.detection_correction = false;
+  for (int round = 0; round < 4; ++round) {
+    InstabilityParams p;
+    p.growth_um_per_min = theta[0];
+    p.shrink_um_per_min = theta[1];
+    p.catastrophe_per_s = theta[2];
+    p.rescue_per_s = theta[3];
+    p.pause_per_s = theta[5] > 0 ? theta[4] : 0.0;
+    p.pause_mean_s = theta[5] > 0 ? theta[5] : 10.0;
+    // One slot per (replica, microtubule), filled in parallel; each from its own keyed streams.
+    const std::size_t count = replicas * sampling.size();
+    std::vector<FittedMicrotubule> simulated(count);
+    parallel_for(count, 1, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        std::size_t rep = i / sampling.size(), m = i % sampling.size();
+        const SamplingModel& sm = sampling[m];
+        if (!(sm.interval_s > 0) || !(sm.duration_s > 0)) continue;
+        InstabilityParams pm = p;
+        pm.initial_length_um = sm.initial_length_um;
+        RandomStream history(kSeed, rep, m, Purpose::Dynamics), noise(kSeed, rep, m, Purpose::Generic);
+        LengthTrace t = sample_trace(simulate_instability(pm, sm.duration_s, history), sm.interval_s);
+        t.phases.clear();
+        for (TracePoint& q : t.points) q.length_um = std::max(0.0, q.length_um + sm.noise_um * noise.normal());
+        if (t.points.size() >= 3) simulated[i] = segment_trace(t, inner);
+      }
+    });
+    FitResult refit;
+    try {
+      refit = estimate_rates(simulated, inner);
+    } catch (const InputError&) {
+      return out;  // the simulations show no growth or no shrinkage: nothing to correct against
+    }
+    for (std::size_t k = 0; k < 6; ++k) {
+      double seen = rates(refit)[k]->value;
+      // Rates are scaled by how much of them the fit sees; the pause rate as described above.
+      if (k >= 4 && round == 0) {
+        if (k == 4) pauses_real = target[4] > 2.0 * seen;
+        theta[k] = pauses_real ? target[k] : 0.0;
+      } else if (k >= 4 && !pauses_real) {
+        theta[k] = 0.0;
+      } else if (target[k] > 0 && seen > 0) theta[k] *= target[k] / seen;
+    }
+  }
+  for (std::size_t k = 0; k < 6; ++k) {
+    double c = target[k] > 0 && (k < 4 || pauses_real) ? theta[k] / target[k] : 1.0;
+    out.correction[k] = c;
+    RateEstimate& e = *rates(out)[k];
+    e.value *= c;
+    e.ci.low *= c;
+    e.ci.high *= c;
+  }
+  if (!pauses_real && out.pause_per_s.value > 0) {
+    out.pause_per_s.value = 0.0;
+    out.pause_per_s.ci.low = 0.0;
+    out.pauses_from_noise = true;
+  }
+  out.corrected = true;
+  return out;
+}
+
+FitResult fit_instability(const LengthTrace& trace, const FitOptions& options, const std::string& source) {
+  if (trace.points.size() < 3)
+    throw InputError({source}, fmt::format("a fit needs at least 3 points, the trace has {}", trace.points.size()));
+  FittedMicrotubule mt = segment_trace(trace, options);
+  FitResult r = estimate_rates({mt}, options, source);
+  return options.detection_correction ? correct_for_detection(r, {sampling_model(mt)}, options) : r;
+}
+
 std::string fit_result_json(const FitResult& r) {
-  return fmt::format(
-      "{{\n  \"growth_um_per_min\": {:.6g},\n  \"shrink_um_per_min\": {:.6g},\n  \"catastrophe_per_s\": {:.6g},\n"
-      "  \"rescue_per_s\": {:.6g},\n  \"time_growing_s\": {:.6g},\n  \"time_shrinking_s\": {:.6g},\n"
-      "  \"time_paused_s\": {:.6g},\n  \"catastrophes\": {},\n  \"rescues\": {},\n  \"nucleations\": {},\n"
-      "  \"samples\": {}\n}}\n",
-      r.growth_um_per_min, r.shrink_um_per_min, r.catastrophe_per_s, r.rescue_per_s, r.time_growing_s,
-      r.time_shrinking_s, r.time_paused_s, r.catastrophes, r.rescues, r.nucleations, r.samples);
+  auto est = [](const char* key, const RateEstimate& e) {
+    return fmt::format("  \"{0}\": {1},\n  \"{0}_ci\": [{2}, {3}],\n", key, json_number(e.value), json_number(e.ci.low),
+                       json_number(e.ci.high));
+  };
+  std::string s = "{\n";
+  s += est("growth_um_per_min", r.growth_um_per_min);
+  s += est("shrink_um_per_min", r.shrink_um_per_min);
+  s += est("catastrophe_per_s", r.catastrophe_per_s);
+  s += est("rescue_per_s", r.rescue_per_s);
+  s += est("pause_per_s", r.pause_per_s);
+  s += est("pause_mean_s", r.pause_mean_s);
+  s += fmt::format(
+      "  \"confidence\": {},\n  \"time_growing_s\": {:.6g},\n  \"time_shrinking_s\": {:.6g},\n"
+      "  \"time_paused_s\": {:.6g},\n  \"time_unobserved_s\": {:.6g},\n  \"catastrophes\": {},\n  \"rescues\": {},\n"
+      "  \"nucleations\": {},\n  \"pauses\": {},\n  \"growth_runs\": {},\n  \"shrink_runs\": {},\n"
+      "  \"microtubules\": {},\n  \"samples\": {},\n  \"noise_um\": {:.6g},\n  \"noise_estimated\": {},\n"
+      "  \"corrected\": {},\n  \"pauses_from_noise\": {},\n  \"min_event_um\": {:.6g},\n  \"nucleation_um\": {:.6g},\n  \"pause_um_per_min\": {:.6g}\n}}\n",
+      r.confidence, r.time_growing_s, r.time_shrinking_s, r.time_paused_s, r.time_unobserved_s, r.catastrophes,
+      r.rescues, r.nucleations, r.pauses, r.growth_runs, r.shrink_runs, r.microtubules, r.samples, r.noise_um,
+      r.noise_estimated, r.corrected, r.pauses_from_noise, r.min_event_um, r.nucleation_um, r.pause_um_per_min);
+  return s;
 }
 
 std::string fit_result_text(const FitResult& r) {
-  return fmt::format(
-      "growth speed       {:.4g} um/min\n"
-      "shrink speed       {:.4g} um/min\n"
-      "catastrophe        {:.4g} /s  ({} in {:.1f} s of growth)\n"
-      "rescue             {:.4g} /s  ({} in {:.1f} s of shrinkage; {} regrowths from zero length not counted)\n"
-      "paused             {:.1f} s\n",
-      r.growth_um_per_min, r.shrink_um_per_min, r.catastrophe_per_s, r.catastrophes, r.time_growing_s, r.rescue_per_s,
-      r.rescues, r.time_shrinking_s, r.nucleations, r.time_paused_s);
+  int pct = static_cast<int>(std::lround(100.0 * r.confidence));
+  std::string s = fmt::format("{} microtubule{}, {} points; tip noise {:.3g} um ({}); {}% intervals\n", r.microtubules,
+                              r.microtubules == 1 ? "" : "s", r.samples, r.noise_um,
+                              r.noise_estimated ? "estimated from the data; set --noise-um to override" : "given", pct);
+  s += fmt::format("growth speed   {:<9.4g} um/min  {:<22} ({} runs, {:.1f} s)\n", r.growth_um_per_min.value,
+                   text_interval(r.growth_um_per_min.ci, ".4g"), r.growth_runs, r.time_growing_s);
+  s += fmt::format("shrink speed   {:<9.4g} um/min  {:<22} ({} runs, {:.1f} s)\n", r.shrink_um_per_min.value,
+                   text_interval(r.shrink_um_per_min.ci, ".4g"), r.shrink_runs, r.time_shrinking_s);
+  s += fmt::format("catastrophe    {:<9.4g} /s      {:<22} ({} in {:.1f} s of growth)\n", r.catastrophe_per_s.value,
+                   text_interval(r.catastrophe_per_s.ci, ".4g"), r.catastrophes, r.time_growing_s);
+  s += fmt::format("rescue         {:<9.4g} /s      {:<22} ({} in {:.1f} s of shrinkage; {} regrowths from the seed, "
+                   "at or below {:.3g} um, not counted)\n",
+                   r.rescue_per_s.value, text_interval(r.rescue_per_s.ci, ".4g"), r.rescues, r.time_shrinking_s,
+                   r.nucleations, r.nucleation_um);
+  if (r.pauses_from_noise) {
+    s += fmt::format("pauses         none beyond what the noise makes of slow stretches ({} still runs, {:.1f} s; "
+                     "upper bound {:.3g} /s; --no-correction counts them)\n",
+                     r.pauses, r.time_paused_s, r.pause_per_s.ci.high);
+  } else {
+    s += fmt::format("pauses         {:<9.4g} /s      {:<22} ({} entered, per s of growth or shrinkage; {:.1f} s paused",
+                     r.pause_per_s.value, text_interval(r.pause_per_s.ci, ".4g"), r.pauses, r.time_paused_s);
+    if (r.pauses > 0) s += fmt::format(", mean {:.3g} s {}", r.pause_mean_s.value, text_interval(r.pause_mean_s.ci, ".3g"));
+    s += ")\n";
+  }
+  if (r.corrected)
+    s += fmt::format("corrected for runs too short to see: x {:.3f} growth, x {:.3f} shrink, x {:.3f} catastrophe, "
+                     "x {:.3f} rescue\n",
+                     r.correction[0], r.correction[1], r.correction[2], r.correction[3]);
+  if (r.time_unobserved_s > 0) s += fmt::format("not observed   {:.1f} s between events\n", r.time_unobserved_s);
+  return s;
+}
+
+std::string fit_scene_snippet(const FitReport& report) {
+  const FitResult& r = report.result;
+  int pct = static_cast<int>(std::lround(100.0 * r.confidence));
+  auto ci = [](const RateEstimate& e) {
+    return std::isfinite(e.ci.low) ? fmt::format("{:.3g} to {:.3g}", e.ci.low, e.ci.high) : std::string("no interval");
+  };
+  std::string s = fmt::format(
+      "# Fitted by `tubule fit` from {}: {} microtubule{}, {} growth and {} shrinkage runs, {} catastrophes, {} "
+      "rescues;\n# tip noise {:.3g} um ({}). {}% intervals: growth {} um/min, shrink {} um/min,\n"
+      "# catastrophe {} /s, rescue {} /s, pause entry {} /s.\n",
+      report.source.empty() ? "a trace" : report.source, r.microtubules, r.microtubules == 1 ? "" : "s", r.growth_runs,
+      r.shrink_runs, r.catastrophes, r.rescues, r.noise_um, r.noise_estimated ? "estimated" : "given", pct,
+      ci(r.growth_um_per_min), ci(r.shrink_um_per_min), ci(r.catastrophe_per_s), ci(r.rescue_per_s), ci(r.pause_per_s));
+  s += "[microtubules.dynamics]\nsource = \"stochastic\"\n";
+  s += fmt::format("growth_um_per_min = {:.4g}\nshrink_um_per_min = {:.4g}\ncatastrophe_per_s = {:.4g}\n"
+                   "rescue_per_s = {:.4g}\npause_per_s = {:.4g}\n",
+                   r.growth_um_per_min.value, r.shrink_um_per_min.value, r.catastrophe_per_s.value,
+                   r.rescue_per_s.value, r.pause_per_s.value);
+  if (r.pause_per_s.value > 0 && r.pause_mean_s.value > 0)
+    s += fmt::format("pause_mean_s = {:.4g}\n", r.pause_mean_s.value);
+  return s;
 }
 
 }  // namespace tubule

@@ -1,11 +1,11 @@
 #include "dynamics/trace_csv.h"
 
 #include "core/atomic_file.h"
+#include "core/csv_fields.h"
 #include "core/error.h"
 
 #include <fmt/format.h>
 
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -19,30 +19,9 @@ constexpr std::size_t kMaxErrors = 20;
 constexpr double kMaxLengthUm = 1e5;
 constexpr double kMaxTimeS = 1e9;
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t start = 0;
-  for (std::size_t k = 0; k <= line.size(); ++k) {
-    if (k == line.size() || line[k] == ',') {
-      out.push_back(trim(line.substr(start, k - start)));
-      start = k + 1;
-    }
-  }
-  return out;
-}
-
-bool parse_number(std::string_view s, double& x) {
-  if (s.empty()) return false;
-  if (s.front() == '+') s.remove_prefix(1);
-  auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
-  return ec == std::errc() && ptr == s.data() + s.size() && std::isfinite(x);
-}
+using csv::parse_number;
+using csv::split;
+using csv::trim;
 
 bool parse_phase(std::string_view s, GrowthPhase& p) {
   for (GrowthPhase q : {GrowthPhase::Growing, GrowthPhase::Shrinking, GrowthPhase::Paused}) {
