@@ -10,6 +10,7 @@
 #include "dynamics/trace_svg.h"
 #include "test_paths.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -292,6 +293,58 @@ TEST(Fit, TracesThatCannotBeFittedSaySo) {
   LengthTrace two;
   two.points = {{0, 0}, {1, 1}};
   EXPECT_THROW(fit_instability(two), InputError);
+}
+
+}  // namespace
+}  // namespace tubule
+
+namespace tubule {
+namespace {
+
+// From a measurement to a picture in three commands: fit a kymograph event table, paste the snippet into a
+// scene, render it.
+TEST(FitCli, AnEventTableFitsAndItsSnippetRendersInAScene) {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::temp_directory_path() / "tubule_fit_cli";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // Three kymographs traced by hand, in frames of 2 s and pixels of 160 nm: growth, catastrophe,
+  // shrinkage, rescue, growth.
+  InstabilityParams p = rates(3.0, 15.0, 0.01, 0.04);
+  std::string table = "mt,event,frame,position_px\n";
+  int event = 0;
+  for (std::uint64_t m = 0; m < 3; ++m) {
+    RandomStream history(5, m, 0, Purpose::Dynamics);
+    LengthTrace exact = simulate_instability(p, 3000.0, history);
+    for (std::size_t k = 0; k + 1 < exact.points.size(); ++k) {
+      if (exact.phases[k] == GrowthPhase::Paused) continue;
+      ++event;
+      for (std::size_t j : {k, k + 1})
+        table += fmt::format("kymo{},{},{:.2f},{:.2f}\n", m, event, exact.points[j].t_s / 2.0,
+                             exact.points[j].length_um / 0.16);
+    }
+  }
+  std::ofstream(dir / "events.csv") << table;
+  auto run = [](const std::string& args) { return test::run_tubule(args); };
+  test::RunResult fit = run("fit " + (dir / "events.csv").string() + " --frame-s 2 --pixel-um 0.16 --svg " +
+                            (dir / "fit.svg").string() + " --scene-snippet " + (dir / "dynamics.toml").string());
+  ASSERT_EQ(fit.status, 0) << fit.output;
+  EXPECT_NE(fit.output.find("3 microtubules"), std::string::npos) << fit.output;
+  EXPECT_TRUE(fs::exists(dir / "fit.svg"));
+  std::ifstream in(dir / "dynamics.toml");
+  std::stringstream snippet;
+  snippet << in.rdbuf();
+  EXPECT_NE(snippet.str().find("events.csv"), std::string::npos) << snippet.str();
+  std::ofstream(dir / "scene.toml") << "[scene]\nseed = 3\nfps = 10\nduration_s = 0.2\n\n[microtubules]\ncount = 3\n"
+                                       "layout = \"aster\"\nfiber_length_um = 4.0\n\n"
+                                    << snippet.str() << "initial_length_um = 2.0\n";
+  test::RunResult valid = run("validate " + (dir / "scene.toml").string());
+  EXPECT_EQ(valid.status, 0) << valid.output;
+  test::RunResult render = run("render " + (dir / "scene.toml").string() + " --frames 0:0 --size 160x90 --spp 1 -o " +
+                               (dir / "frames").string());
+  ASSERT_EQ(render.status, 0) << render.output;
+  EXPECT_FALSE(fs::is_empty(dir / "frames"));
+  fs::remove_all(dir);
 }
 
 }  // namespace
