@@ -186,6 +186,14 @@ std::vector<BadInput> catalogue() {
       {"scene_file_is_a_directory", {{"d/x", ""}}, "validate {dir}/d", {"directory|not exist|File does not exist"}},
       {"scene_file_missing", {}, "validate {dir}/nope.toml", {"nope.toml"}},
 
+      {"scene_preset_without_frequencies",
+       {{"s.toml", kTube + "\n[microtubules.dynamics]\npreset = \"walker1988-invitro\"\nrescue_per_s = 0.01\n"}},
+       "validate " + S,
+       {S + ":\\d+:\\d+: 'microtubules.dynamics.preset' = \"walker1988-invitro\" gives the speeds only .*: set "
+            "'microtubules.dynamics.catastrophe_per_s' too"}},
+      {"simulate_preset_without_frequencies", {}, "simulate --preset walker1988-invitro -o {dir}/t.csv",
+       {"--preset walker1988-invitro gives the speeds only \\(.*\\): give --catastrophe-per-s and --rescue-per-s too"}},
+
       // --- Measured traces, through a scene and through `tubule fit` ---
       {"trace_missing", {{"s.toml", measured("data/mt3.csv")}}, "validate " + S,
        {S + ":\\d+:\\d+: 'microtubules.dynamics.trace_csv' = \"data/mt3.csv\": \\S*data/mt3.csv: cannot open"}},

@@ -82,6 +82,10 @@ void add_simulate_command(CLI::App& app, GlobalOptions& global) {
       }
       p = preset->params;
       source = fmt::format("preset {} ({})", preset->name, preset->citation);
+      if (!preset->frequencies_cited && (!o->fcat || !o->fres))
+        throw InputError({}, fmt::format("--preset {} gives the speeds only ({}): give --catastrophe-per-s and "
+                                         "--rescue-per-s too",
+                                         preset->name, preset->citation));
     } else if (!o->vg || !o->vs || !o->fcat || !o->fres) {
       throw InputError({}, "give --preset NAME, or all four of --growth-um-per-min, --shrink-um-per-min, "
                            "--catastrophe-per-s and --rescue-per-s");

@@ -50,6 +50,12 @@ inline InstabilityParams DynamicsParams::instability(double max_length_um) const
     p = pre->params;  // the preset's rates and pauses, constant
     r = {p.growth_um_per_min, p.shrink_um_per_min, p.catastrophe_per_s, p.rescue_per_s,
          p.pause_per_s,       p.pause_mean_s,      nucleation_delay_s};
+    if (!pre->frequencies_cited) {  // the frequencies are the keys' (validate requires them)
+      p.catastrophe_per_s = catastrophe_per_s.at(0.0);
+      p.rescue_per_s = rescue_per_s.at(0.0);
+      r.catastrophe_per_s = catastrophe_per_s;
+      r.rescue_per_s = rescue_per_s;
+    }
   } else {
     p.growth_um_per_min = growth_um_per_min.at(0.0);
     p.shrink_um_per_min = shrink_um_per_min.at(0.0);

@@ -332,7 +332,7 @@ constexpr double kDimerLengthUm = 0.0081 / 13.0;
 constexpr double kWalkerGrowthUmPerMin = (8.9 * 10.0 - 44.0) * kDimerLengthUm * 60.0;  // ~1.7 um/min
 constexpr double kWalkerShrinkUmPerMin = 733.0 * kDimerLengthUm * 60.0;                // ~27 um/min
 
-// Rusan et al. 2001 (CHO cells; interphase -> mitosis: catastrophe x2, rescue / 4, time paused 73.5% ->
+// Rusan et al. 2001 (LLC-Pk1 cells; interphase -> mitosis: catastrophe x2, rescue / 4, time paused 73.5% ->
 // 11.4%, speeds unchanged). SCIENCE.md gives the ratios, not the absolute interphase rates, so the
 // interphase presets take the Cassimeris 1988 speeds and frequencies as the base (check).
 constexpr double kPauseMeanS = 10.0;  // mean pause duration (check): not in SCIENCE.md
@@ -354,8 +354,9 @@ std::span<const InstabilityPreset> instability_presets() {
   static const std::array<InstabilityPreset, 4> presets{{
       {"walker1988-invitro",
        "Walker et al. 1988 JCB 107:1437, plus end at 10 uM tubulin: growth from on 8.9 /uM/s and off 44 /s, "
-       "rapid shortening 733 dimers/s; catastrophe 0.005 /s and rescue 0.02 /s are placeholders (check)",
-       make(kWalkerGrowthUmPerMin, kWalkerShrinkUmPerMin, 0.005, 0.02)},
+       "rapid shortening 733 dimers/s; the catastrophe and rescue frequencies are the user's (Table III of the "
+       "paper could not be checked here)",
+       make(kWalkerGrowthUmPerMin, kWalkerShrinkUmPerMin, 0.0, 0.0), false},
       {"cassimeris1988-invivo", "Cassimeris, Pryer & Salmon 1988 JCB 107:2223, newt lung cells in vivo",
        make(7.2, 17.3, 0.014, 0.044)},
       {"rusan2001-interphase",

@@ -104,6 +104,9 @@ struct InstabilityPreset {
   std::string_view name;
   std::string_view citation;
   InstabilityParams params;
+  // False when the source gives the speeds only: the catastrophe and rescue frequencies then come from
+  // the user (the scene's keys, simulate's options), never from a number without a source.
+  bool frequencies_cited = true;
 };
 
 // walker1988-invitro, cassimeris1988-invivo, rusan2001-interphase, rusan2001-mitosis (sources in

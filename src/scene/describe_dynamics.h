@@ -19,7 +19,7 @@ void describe(V& v, DynamicsParams& p) {
            p.source, std::span(kLengthSourceNames));
   group(v, "dynamics", "stochastic");
   v.field({"preset", "", "stochastic: \"walker1988-invitro\", \"cassimeris1988-invivo\", \"rusan2001-interphase\", "
-                         "\"rusan2001-mitosis\" (it then gives the four rates and the pauses; their keys are ignored), or \"\" for the keys"},
+                         "\"rusan2001-mitosis\" (it then gives the four rates and the pauses; their keys are ignored; walker1988-invitro gives the speeds only, catastrophe_per_s and rescue_per_s must be set), or \"\" for the keys"},
           p.preset);
   v.field({"growth_um_per_min", "um/min", "growth speed v_g (Cassimeris 1988: 7.2)", 1e-6, 1e4}, p.growth_um_per_min);
   v.field({"shrink_um_per_min", "um/min", "shrink speed v_s (Cassimeris 1988: 17.3)", 1e-6, 1e4}, p.shrink_um_per_min);

@@ -85,7 +85,17 @@ static void validate_dynamics(const Scene& scene, const DynamicsParams& d, const
         {"rescue_per_s", d.rescue_per_s != defaults.rescue_per_s},
         {"pause_per_s", d.pause_per_s != defaults.pause_per_s},
         {"pause_mean_s", d.pause_mean_s != defaults.pause_mean_s}};
+    const InstabilityPreset* preset = find_instability_preset(d.preset);
+    const bool own_frequencies = preset && !preset->frequencies_cited;
+    if (own_frequencies) {
+      for (const char* key : {"catastrophe_per_s", "rescue_per_s"})
+        if (!where.keys.count(dyn + key))
+          err(dyn + "preset", fmt::format("'{}preset' = \"{}\" gives the speeds only ({}): set '{}{}' too", dyn, d.preset,
+                                          preset->citation, dyn, key));
+    }
     for (const auto& [key, differs] : changed) {
+      bool frequency = std::string_view(key) == "catastrophe_per_s" || std::string_view(key) == "rescue_per_s";
+      if (own_frequencies && frequency) continue;
       if (where.keys.count(dyn + key) && differs)
         warn(dyn + key, fmt::format("'{}{}' is ignored: '{}preset' = \"{}\" gives the rates", dyn, key, dyn, d.preset));
     }
