@@ -233,18 +233,36 @@ TEST(Instability, MaxLengthStallsGrowthUntilACatastrophe) {
 }
 
 TEST(Hydrolysis, GtpCapThenARegionThenGdpAndNoCapWhenShrinking) {
-  HydrolysisProfile h{100.0, 50.0};
+  HydrolysisProfile h{100.0, 50.0};  // GTP to 75 nm, GDP from 125 nm
   EXPECT_EQ(beta_nucleotide(0.0, false, h, 0.5f), Nucleotide::Gtp);
-  EXPECT_EQ(beta_nucleotide(100.0, false, h, 0.0f), Nucleotide::Gtp);
-  EXPECT_EQ(beta_nucleotide(150.0, false, h, 0.999f), Nucleotide::Gdp);
-  EXPECT_EQ(beta_nucleotide(125.0, false, h, 0.4f), Nucleotide::Gdp);  // half hydrolysed at mid-region
-  EXPECT_EQ(beta_nucleotide(125.0, false, h, 0.6f), Nucleotide::Gtp);
+  EXPECT_EQ(beta_nucleotide(75.0, false, h, 0.0f), Nucleotide::Gtp);
+  EXPECT_EQ(beta_nucleotide(125.0, false, h, 0.0f), Nucleotide::Gdp);
+  EXPECT_EQ(beta_nucleotide(100.0, false, h, 0.4f), Nucleotide::Gdp);  // half hydrolysed at the cap's length
+  EXPECT_EQ(beta_nucleotide(100.0, false, h, 0.6f), Nucleotide::Gtp);
   EXPECT_EQ(beta_nucleotide(10.0, true, h, 0.5f), Nucleotide::Gdp);
   // Across many betas, the GDP fraction rises linearly through the region.
   RandomStream rng(1);
   int gdp = 0;
-  for (int k = 0; k < 10000; ++k) gdp += beta_nucleotide(110.0, false, h, static_cast<float>(rng.uniform())) == Nucleotide::Gdp;
+  for (int k = 0; k < 10000; ++k) gdp += beta_nucleotide(85.0, false, h, static_cast<float>(rng.uniform())) == Nucleotide::Gdp;
   EXPECT_NEAR(gdp / 10000.0, 0.2, 0.02);
+  // No cap: a plain GDP lattice behind the tip.
+  HydrolysisProfile none{0.0, 200.0};
+  EXPECT_EQ(beta_nucleotide(1.0, false, none, 0.99f), Nucleotide::Gdp);
+}
+
+TEST(Hydrolysis, TheDefaultCapHoldsTheCitedCountOfGtpTubulins) {
+  // Seetapun, Castle & Odde 2012: ~750 GTP-tubulins in the cap of a growing end in cells. Expected count
+  // over 13 protofilaments of dimers 8.1 nm apart (Baker & Amos 1978), each GTP with the profile's
+  // probability.
+  HydrolysisProfile h;
+  double expected = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    int gtp = 0;
+    for (int u = 0; u < 100; ++u)
+      gtp += beta_nucleotide(k * 8.1, false, h, (static_cast<float>(u) + 0.5f) / 100.0f) == Nucleotide::Gtp;
+    expected += 13.0 * gtp / 100.0;
+  }
+  EXPECT_NEAR(expected, 750.0, 30.0);  // a region starting at the cap's end gave ~890
 }
 
 TEST(TraceSvg, PlotsEveryPhase) {

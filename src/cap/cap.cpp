@@ -443,7 +443,7 @@ void write_bulk(const CapMicrotubule& mt, const MtFrame& f, std::size_t m0, std:
   stream_fill(reinterpret_cast<std::uint8_t*>(&out.phase[o]), static_cast<std::uint8_t>(Phase::Assembled), n);
   stream_fill(&out.mt[o], mt.id, n);
   // Nucleotides: GDP far behind the tip, per beta near it.
-  double gdp_before = f.tip_nm - f.p.hydrolysis.gtp_cap_length_nm - f.p.hydrolysis.hydrolysis_region_nm;
+  double gdp_before = f.tip_nm - f.p.hydrolysis.all_gdp_beyond_nm();
   for (std::size_t i = 0; i < n; ++i) {
     std::size_t m = m0 + i;
     bool beta = (m & 1) != 0;

@@ -25,8 +25,8 @@
 //    Free tubulin next to the end moves about the end's shape rather than its slot (fading back to its
 //    slot across the free cloud), so a dimer joins and leaves from close by: no jumps at the tip.
 //  - at catastrophe and rescue the two IDTFs are blended by ShapeBlend over transition_s (Fig. 11).
-// Hydrolysis (hydrolysis.h): betas within gtp_cap_length_nm of a growing tip are GTP; GDP beyond
-// hydrolysis_region_nm more; a shrinking end is all GDP. Free tubulin carries GTP ahead of a growing
+// Hydrolysis (hydrolysis.h): betas behind a growing tip are GTP, then GDP over hydrolysis_region_nm
+// centred gtp_cap_length_nm behind it (the cap's mean length); a shrinking end is all GDP. Free tubulin carries GTP ahead of a growing
 // end and GDP when just released by a shrinking one. Alpha reports Nucleotide::None.
 //
 // Speed: per frame and microtubule L(t), the blend and the Params are evaluated once; the rows wholly

@@ -63,10 +63,10 @@ void describe(V& v, CapParams& p) {
   v.field({"transition_s", "s", "growing <-> shrinking shapes are blended over this time (paper Fig. 11; keyframed: the value when a blend starts)", 0, 1e4},
           p.transition_s);
   group(v, "hydrolysis");
-  v.field({"gtp_cap_length_nm", "nm", "betas this close to a growing tip hold GTP (Seetapun 2012: ~460 in cells)", 0,
+  v.field({"gtp_cap_length_nm", "nm", "the GTP cap's mean length behind a growing tip: half the betas here hold GDP (Seetapun 2012: ~460 nm, ~750 GTP-tubulins in cells)", 0,
            1e6},
           p.gtp_cap_length_nm);
-  v.field({"hydrolysis_region_nm", "nm", "beyond the GTP cap, the GDP fraction rises to 1 over this distance", 0, 1e6},
+  v.field({"hydrolysis_region_nm", "nm", "the GDP fraction rises from 0 to 1 over this distance, centred on gtp_cap_length_nm", 0, 1e6},
           p.hydrolysis_region_nm);
 }
 
