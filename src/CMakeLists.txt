@@ -28,7 +28,7 @@ tubule_layer(dynamics
   DEPS tubule::anim)
 
 tubule_layer(fiber
-  SOURCES fiber/fiber.cpp fiber/voxel_mask.cpp fiber/compartment.cpp fiber/network.cpp fiber/fiber_output.cpp
+  SOURCES fiber/fiber.cpp fiber/voxel_mask.cpp fiber/compartment.cpp fiber/network.cpp fiber/fiber_output.cpp fiber/fiber_stats.cpp
           fiber/cytosim.cpp
   DEPS tubule::anim
   PRIVATE_DEPS TIFF::TIFF)

@@ -408,3 +408,30 @@ TEST(FiberCli, WritesThePathsAndAThreeViewSvg) {
 
 }  // namespace
 }  // namespace tubule
+
+namespace tubule {
+namespace {
+
+// `tubule fibers` says what persistence length the fibers have: the walk's own in free space, less
+// where a compartment's walls bend them.
+TEST(FibersCli, PrintsThePersistenceLengthMeasuredFromTheFibers) {
+  namespace fs = std::filesystem;
+  fs::path scene = fs::temp_directory_path() / "tubule_fibers_lp.toml", svg = fs::temp_directory_path() / "tubule_fibers_lp.svg";
+  std::ofstream(scene) << "[scene]\nduration_s = 1.0\n\n[fibers]\ncount = 200\npersistence_length_um = 5.0\n"
+                          "step_um = 0.5\nmax_length_um = 20.0\n";
+  test::RunResult r = test::run_tubule("fibers " + scene.string() + " --svg " + svg.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::size_t at = r.output.find("persistence length measured from the fibers: ");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  double lp = std::stod(r.output.substr(at + 45));
+  EXPECT_NEAR(lp, 5.0, 0.75) << r.output;
+  test::RunResult cell = test::run_tubule("fibers " + (test::scenes_dir() / "fig01-cell.toml").string() + " --svg " + svg.string());
+  at = cell.output.find("persistence length measured from the fibers: ");
+  ASSERT_NE(at, std::string::npos) << cell.output;
+  EXPECT_LT(std::stod(cell.output.substr(at + 45)), 15.0) << cell.output;  // 30 set: the cell's walls bend them
+  fs::remove(scene);
+  fs::remove(svg);
+}
+
+}  // namespace
+}  // namespace tubule

@@ -6,6 +6,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "fiber/fiber_output.h"
+#include "fiber/fiber_stats.h"
 #include "model/model.h"
 #include "scene/validate_memory.h"
 #include "scene_loading.h"
@@ -13,6 +14,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -68,6 +70,14 @@ void add_fibers_command(CLI::App& app, GlobalOptions& global) {
     if (!global.quiet && o->output != "-") {
       double total = 0.0;
       for (const Fiber& f : net.fibers) total += f.length_nm();
+      // What the walls made of the walk: its persistence length as the fibers show it.
+      if (scene.fibers->source == FiberSource::RandomWalk) {
+        double lp = measured_persistence_length_um(net);
+        if (lp > 0.0 && std::isfinite(lp))
+          fmt::print(stderr, "persistence length measured from the fibers: {:.3g} um (the walk's, fibers.persistence_length_um: "
+                             "{:.3g} um; walls and masks bend them more)\n",
+                     lp, scene.fibers->persistence_length_um);
+      }
       fmt::print(stderr, "{} fibers, {:.1f} um in all{}{}{}\n", net.fibers.size(), total / 1000.0,
                  o->output.empty() ? "" : fmt::format(", {} points -> {}", points, o->output),
                  o->svg.empty() ? "" : fmt::format(", view -> {}", o->svg),
