@@ -163,7 +163,7 @@ void describe(V& v, FiberNetworkParams& p) {
           p.cytosim_classes);
   v.field({"count", "", "random_walk: number of fibers", 0, 1000000}, p.count);
   v.field({"persistence_length_um", "um",
-           "persistence length of the free walk (30 um: apparent value in living cells, Brangwynne et al. 2007); walls and masks bend the fibers more (4.5-6.7 um in the example cell): `tubule fibers` prints the value the fibers show", 0.001, 1e9},
+           "persistence length of the free walk (30 um: apparent value in living cells, Brangwynne et al. 2007); walls and masks bend the fibers more (2.6 and 4.7 um in the example cells): `tubule fibers` prints the value the fibers show", 0.001, 1e9},
           p.persistence_length_um);
   v.field({"step_um", "um", "random-walk step: spacing of the spline's control points", 0.001, 1000}, p.step_um);
   v.field({"max_length_um", "um", "length of each walk (a fiber blocked by its compartment may stop earlier)", 0.001,
