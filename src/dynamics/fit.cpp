@@ -478,7 +478,7 @@ FitResult correct_for_detection(const FitResult& found, const std::vector<Sampli
   for (const SamplingModel& m : sampling) samples_per_replica += m.interval_s > 0 ? m.duration_s / m.interval_s + 1 : 0;
   if (!(samples_per_replica > 0)) return out;
   double want = std::max(4.0, kSimulatedSwitches / std::max<double>(1.0, static_cast<double>(found.catastrophes)));
-  auto replicas = static_cast<std::size_t>(std::ceil(std::clamp(want, 1.0, kMaxSimulatedSamples / samples_per_replica)));
+  auto replicas = static_cast<std::size_t>(std::ceil(std::clamp(want, 1.0, std::max(1.0, kMaxSimulatedSamples / samples_per_replica))));
   FitOptions inner = options;
   inner.detection_correction = false;
   for (int round = 0; round < 4; ++round) {
