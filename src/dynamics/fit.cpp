@@ -574,9 +574,12 @@ std::string fit_result_json(const FitResult& r) {
 
 std::string fit_result_text(const FitResult& r) {
   int pct = static_cast<int>(std::lround(100.0 * r.confidence));
-  std::string s = fmt::format("{} microtubule{}, {} points; tip noise {:.3g} um ({}); {}% intervals\n", r.microtubules,
-                              r.microtubules == 1 ? "" : "s", r.samples, r.noise_um,
-                              r.noise_estimated ? "estimated from the data; set --noise-um to override" : "given", pct);
+  std::string noise = r.noise_um > 0 ? fmt::format("tip noise {:.3g} um ({})", r.noise_um,
+                                                   r.noise_estimated ? "estimated from the data; set --noise-um to override"
+                                                                     : "given")
+                                     : std::string("events taken as traced");
+  std::string s = fmt::format("{} microtubule{}, {} points; {}; {}% intervals\n", r.microtubules,
+                              r.microtubules == 1 ? "" : "s", r.samples, noise, pct);
   s += fmt::format("growth speed   {:<9.4g} um/min  {:<22} ({} runs, {:.1f} s)\n", r.growth_um_per_min.value,
                    text_interval(r.growth_um_per_min.ci, ".4g"), r.growth_runs, r.time_growing_s);
   s += fmt::format("shrink speed   {:<9.4g} um/min  {:<22} ({} runs, {:.1f} s)\n", r.shrink_um_per_min.value,
