@@ -28,6 +28,15 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // for white noise, y_i - ((1 - w) y_{i-1} + w y_{i+1}) has variance sigma^2 (1 + w^2 + (1 - w)^2). The
 // median absolute value (x 1.4826, the normal's MAD factor) ignores the points at switches, which are
 // few in a trace sampled several times per run.
+double median(std::vector<double> x) {
+  auto mid = x.begin() + static_cast<std::ptrdiff_t>(x.size() / 2);
+  std::nth_element(x.begin(), mid, x.end());
+  return *mid;
+}
+
+// 1.4826 x the median absolute value: the SD of normal noise, robust to the few large values at switches.
+double robust_sd(std::vector<double> absolute) { return std::max(kNoiseFloorUm, 1.4826 * median(std::move(absolute))); }
+
 double estimate_noise_um(const std::vector<TracePoint>& p) {
   std::vector<double> r;
   for (std::size_t i = 1; i + 1 < p.size(); ++i) {
@@ -36,18 +45,13 @@ double estimate_noise_um(const std::vector<TracePoint>& p) {
     double predicted = (1.0 - w) * p[i - 1].length_um + w * p[i + 1].length_um;
     r.push_back(std::abs(p[i].length_um - predicted) / std::sqrt(1.0 + w * w + (1.0 - w) * (1.0 - w)));
   }
-  if (r.empty()) return kNoiseFloorUm;
-  auto mid = r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2);
-  std::nth_element(r.begin(), mid, r.end());
-  return std::max(kNoiseFloorUm, 1.4826 * *mid);
+  return r.empty() ? kNoiseFloorUm : robust_sd(std::move(r));
 }
 
 double median_interval_s(const std::vector<TracePoint>& p) {
   std::vector<double> dt;
   for (std::size_t i = 1; i < p.size(); ++i) dt.push_back(p[i].t_s - p[i - 1].t_s);
-  auto mid = dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2);
-  std::nth_element(dt.begin(), mid, dt.end());
-  return *mid;
+  return median(std::move(dt));
 }
 
 // --- Breakpoints by bottom-up merging --------------------------------------------------------------
@@ -140,12 +144,11 @@ struct Segment {
 
 class TraceSegmenter {
  public:
-  TraceSegmenter(const std::vector<TracePoint>& p, double noise, const FitOptions& o)
-      : p_(p), noise_(noise), interval_s_(median_interval_s(p)) {
+  TraceSegmenter(const std::vector<TracePoint>& p, double noise, const FitOptions& o) : p_(p) {
     double n = static_cast<double>(p.size());
     penalty_ = (o.penalty > 0 ? o.penalty : 2.0 * std::log(n) + 4.0) * noise * noise;
     min_event_ = o.min_event_um > 0 ? o.min_event_um : 3.0 * noise;
-    min_pause_ = o.min_pause_s > 0 ? o.min_pause_s : std::max(kMinPauseS, 3.0 * interval_s_);
+    min_pause_ = o.min_pause_s > 0 ? o.min_pause_s : std::max(kMinPauseS, 3.0 * median_interval_s(p));
     pause_speed_ = o.pause_um_per_min / 60.0;
   }
 
@@ -285,7 +288,6 @@ class TraceSegmenter {
   }
 
   const std::vector<TracePoint>& p_;
-  double noise_, interval_s_;
   double penalty_ = 0.0, min_event_ = 0.0, min_pause_ = 0.0, pause_speed_ = 0.0;
   std::vector<std::size_t> knots_;
   std::vector<double> times_, values_;
@@ -304,10 +306,7 @@ double residual_noise_um(const std::vector<TracePoint>& p, const std::vector<Dyn
     double model = ev.l0_um + ev.change_um() * (t - ev.t0_s) / ev.duration_s();
     r.push_back(std::abs(p[i].length_um - model));
   }
-  if (r.size() < 10) return 0.0;
-  auto mid = r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2);
-  std::nth_element(r.begin(), mid, r.end());
-  return std::max(kNoiseFloorUm, 1.4826 * *mid);
+  return r.size() < 10 ? 0.0 : robust_sd(std::move(r));
 }
 
 // --- Estimates -----------------------------------------------------------------------------------
@@ -356,6 +355,100 @@ std::string json_number(double x) { return std::isfinite(x) ? fmt::format("{:.6g
 std::string text_interval(const Interval& i, const char* fmt_spec) {
   if (!std::isfinite(i.low) || !std::isfinite(i.high)) return "(no interval: one run)";
   return fmt::format(fmt::runtime(std::string("[{:") + fmt_spec + "}, {:" + fmt_spec + "}]"), i.low, i.high);
+}
+
+// What a sampled trace's fit needs to simulate it again (step 3).
+struct SamplingModel {
+  double duration_s = 0.0, interval_s = 0.0, noise_um = 0.0, initial_length_um = 0.0;
+};
+
+SamplingModel sampling_model(const FittedMicrotubule& mt) {
+  if (mt.data.size() < 2) return {};
+  return {mt.data.back().t_s - mt.data.front().t_s, median_interval_s(mt.data), mt.noise_um, mt.data.front().length_um};
+}
+
+FitResult correct_for_detection(const FitResult& found, const std::vector<SamplingModel>& sampling,
+                                const FitOptions& options) {
+  auto rates = [](FitResult& r) {
+    return std::array<RateEstimate*, 6>{&r.growth_um_per_min, &r.shrink_um_per_min, &r.catastrophe_per_s,
+                                        &r.rescue_per_s,      &r.pause_per_s,       &r.pause_mean_s};
+  };
+  FitResult out = found;
+  std::array<double, 6> target{}, theta{};
+  for (std::size_t k = 0; k < 6; ++k) target[k] = theta[k] = rates(out)[k]->value;
+  // Round 0 runs without pauses, to see how many the fit makes where there are none (of slow stretches
+  // under the noise). Found pauses within twice that are taken for such (the rate is reported as 0, its
+  // upper bound as found); more are real: the later rounds simulate and correct them as the other rates.
+  theta[4] = 0.0;
+  bool pauses_real = false;
+  // Enough simulated histories to see kSimulatedSwitches catastrophes (the correction's own sampling
+  // error is then ~2 %, well inside the intervals), within kMaxSimulatedSamples samples per round.
+  constexpr double kSimulatedSwitches = 3000.0, kMaxSimulatedSamples = 3e6;
+  constexpr std::uint64_t kSeed = 1993;  // fixed: the same data always give the same correction
+  double samples_per_replica = 0.0;
+  for (const SamplingModel& m : sampling) samples_per_replica += m.interval_s > 0 ? m.duration_s / m.interval_s + 1 : 0;
+  if (!(samples_per_replica > 0)) return out;
+  double want = std::max(4.0, kSimulatedSwitches / std::max<double>(1.0, static_cast<double>(found.catastrophes)));
+  auto replicas = static_cast<std::size_t>(std::ceil(std::clamp(want, 1.0, std::max(1.0, kMaxSimulatedSamples / samples_per_replica))));
+  FitOptions inner = options;
+  inner.detection_correction = false;
+  for (int round = 0; round < 4; ++round) {
+    InstabilityParams p;
+    p.growth_um_per_min = theta[0];
+    p.shrink_um_per_min = theta[1];
+    p.catastrophe_per_s = theta[2];
+    p.rescue_per_s = theta[3];
+    p.pause_per_s = theta[5] > 0 ? theta[4] : 0.0;
+    p.pause_mean_s = theta[5] > 0 ? theta[5] : 10.0;
+    // One slot per (replica, microtubule), filled in parallel; each from its own keyed streams.
+    const std::size_t count = replicas * sampling.size();
+    std::vector<FittedMicrotubule> simulated(count);
+    parallel_for(count, 1, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        std::size_t rep = i / sampling.size(), m = i % sampling.size();
+        const SamplingModel& sm = sampling[m];
+        if (!(sm.interval_s > 0) || !(sm.duration_s > 0)) continue;
+        InstabilityParams pm = p;
+        pm.initial_length_um = sm.initial_length_um;
+        RandomStream history(kSeed, rep, m, Purpose::Dynamics), noise(kSeed, rep, m, Purpose::Generic);
+        LengthTrace t = sample_trace(simulate_instability(pm, sm.duration_s, history), sm.interval_s);
+        t.phases.clear();
+        for (TracePoint& q : t.points) q.length_um = std::max(0.0, q.length_um + sm.noise_um * noise.normal());
+        if (t.points.size() >= 3) simulated[i] = segment_trace(t, inner);
+      }
+    });
+    FitResult refit;
+    try {
+      refit = estimate_rates(simulated, inner);
+    } catch (const InputError&) {
+      return out;  // the simulations show no growth or no shrinkage: nothing to correct against
+    }
+    for (std::size_t k = 0; k < 6; ++k) {
+      double seen = rates(refit)[k]->value;
+      // Rates are scaled by how much of them the fit sees; the pause rate as described above.
+      if (k >= 4 && round == 0) {
+        if (k == 4) pauses_real = target[4] > 2.0 * seen;
+        theta[k] = pauses_real ? target[k] : 0.0;
+      } else if (k >= 4 && !pauses_real) {
+        theta[k] = 0.0;
+      } else if (target[k] > 0 && seen > 0) theta[k] *= target[k] / seen;
+    }
+  }
+  for (std::size_t k = 0; k < 6; ++k) {
+    double c = target[k] > 0 && (k < 4 || pauses_real) ? theta[k] / target[k] : 1.0;
+    out.correction[k] = c;
+    RateEstimate& e = *rates(out)[k];
+    e.value *= c;
+    e.ci.low *= c;
+    e.ci.high *= c;
+  }
+  if (!pauses_real && out.pause_per_s.value > 0) {
+    out.pause_per_s.value = 0.0;
+    out.pause_per_s.ci.low = 0.0;
+    out.pauses_from_noise = true;
+  }
+  out.corrected = true;
+  return out;
 }
 
 }  // namespace
@@ -451,101 +544,26 @@ FitResult estimate_rates(const std::vector<FittedMicrotubule>& microtubules, con
   return res;
 }
 
-SamplingModel sampling_model(const FittedMicrotubule& mt) {
-  if (mt.data.size() < 2) return {};
-  return {mt.data.back().t_s - mt.data.front().t_s, median_interval_s(mt.data), mt.noise_um, mt.data.front().length_um};
-}
-
-FitResult correct_for_detection(const FitResult& found, const std::vector<SamplingModel>& sampling,
-                                const FitOptions& options) {
-  auto rates = [](FitResult& r) {
-    return std::array<RateEstimate*, 6>{&r.growth_um_per_min, &r.shrink_um_per_min, &r.catastrophe_per_s,
-                                        &r.rescue_per_s,      &r.pause_per_s,       &r.pause_mean_s};
-  };
-  FitResult out = found;
-  std::array<double, 6> target{}, theta{};
-  for (std::size_t k = 0; k < 6; ++k) target[k] = theta[k] = rates(out)[k]->value;
-  // Round 0 runs without pauses, to see how many the fit makes where there are none (of slow stretches
-  // under the noise). Found pauses within twice that are taken for such (the rate is reported as 0, its
-  // upper bound as found); more are real, and the simulations keep them as found (uncorrected).
-  theta[4] = 0.0;
-  bool pauses_real = false;
-  // Enough simulated histories to see kSimulatedSwitches catastrophes (the correction's own sampling
-  // error is then ~2 %, well inside the intervals), within kMaxSimulatedSamples samples per round.
-  constexpr double kSimulatedSwitches = 3000.0, kMaxSimulatedSamples = 3e6;
-  constexpr std::uint64_t kSeed = 1993;  // fixed: the same data always give the same correction
-  double samples_per_replica = 0.0;
-  for (const SamplingModel& m : sampling) samples_per_replica += m.interval_s > 0 ? m.duration_s / m.interval_s + 1 : 0;
-  if (!(samples_per_replica > 0)) return out;
-  double want = std::max(4.0, kSimulatedSwitches / std::max<double>(1.0, static_cast<double>(found.catastrophes)));
-  auto replicas = static_cast<std::size_t>(std::ceil(std::clamp(want, 1.0, std::max(1.0, kMaxSimulatedSamples / samples_per_replica))));
-  FitOptions inner = options;
-  inner.detection_correction = false;
-  for (int round = 0; round < 4; ++round) {
-    InstabilityParams p;
-    p.growth_um_per_min = theta[0];
-    p.shrink_um_per_min = theta[1];
-    p.catastrophe_per_s = theta[2];
-    p.rescue_per_s = theta[3];
-    p.pause_per_s = theta[5] > 0 ? theta[4] : 0.0;
-    p.pause_mean_s = theta[5] > 0 ? theta[5] : 10.0;
-    // One slot per (replica, microtubule), filled in parallel; each from its own keyed streams.
-    const std::size_t count = replicas * sampling.size();
-    std::vector<FittedMicrotubule> simulated(count);
-    parallel_for(count, 1, [&](std::size_t begin, std::size_t end) {
-      for (std::size_t i = begin; i < end; ++i) {
-        std::size_t rep = i / sampling.size(), m = i % sampling.size();
-        const SamplingModel& sm = sampling[m];
-        if (!(sm.interval_s > 0) || !(sm.duration_s > 0)) continue;
-        InstabilityParams pm = p;
-        pm.initial_length_um = sm.initial_length_um;
-        RandomStream history(kSeed, rep, m, Purpose::Dynamics), noise(kSeed, rep, m, Purpose::Generic);
-        LengthTrace t = sample_trace(simulate_instability(pm, sm.duration_s, history), sm.interval_s);
-        t.phases.clear();
-        for (TracePoint& q : t.points) q.length_um = std::max(0.0, q.length_um + sm.noise_um * noise.normal());
-        if (t.points.size() >= 3) simulated[i] = segment_trace(t, inner);
-      }
-    });
-    FitResult refit;
-    try {
-      refit = estimate_rates(simulated, inner);
-    } catch (const InputError&) {
-      return out;  // the simulations show no growth or no shrinkage: nothing to correct against
-    }
-    for (std::size_t k = 0; k < 6; ++k) {
-      double seen = rates(refit)[k]->value;
-      // Rates are scaled by how much of them the fit sees; the pause rate as described above.
-      if (k >= 4 && round == 0) {
-        if (k == 4) pauses_real = target[4] > 2.0 * seen;
-        theta[k] = pauses_real ? target[k] : 0.0;
-      } else if (k >= 4 && !pauses_real) {
-        theta[k] = 0.0;
-      } else if (target[k] > 0 && seen > 0) theta[k] *= target[k] / seen;
-    }
+FitReport fit_traces(const std::vector<std::string>& ids, const std::vector<LengthTrace>& traces,
+                     const FitOptions& options, const std::string& source) {
+  FitReport report;
+  report.source = source;
+  std::vector<SamplingModel> sampling;
+  for (std::size_t m = 0; m < traces.size(); ++m) {
+    if (traces[m].points.size() < 3)
+      throw InputError({source}, fmt::format("a fit needs at least 3 points, the trace{} has {}",
+                                             ids[m].empty() ? "" : " of microtubule '" + ids[m] + "'",
+                                             traces[m].points.size()));
+    report.microtubules.push_back(segment_trace(traces[m], options, ids[m]));
+    sampling.push_back(sampling_model(report.microtubules.back()));
   }
-  for (std::size_t k = 0; k < 6; ++k) {
-    double c = target[k] > 0 && (k < 4 || pauses_real) ? theta[k] / target[k] : 1.0;
-    out.correction[k] = c;
-    RateEstimate& e = *rates(out)[k];
-    e.value *= c;
-    e.ci.low *= c;
-    e.ci.high *= c;
-  }
-  if (!pauses_real && out.pause_per_s.value > 0) {
-    out.pause_per_s.value = 0.0;
-    out.pause_per_s.ci.low = 0.0;
-    out.pauses_from_noise = true;
-  }
-  out.corrected = true;
-  return out;
+  report.result = estimate_rates(report.microtubules, options, source);
+  if (options.detection_correction) report.result = correct_for_detection(report.result, sampling, options);
+  return report;
 }
 
 FitResult fit_instability(const LengthTrace& trace, const FitOptions& options, const std::string& source) {
-  if (trace.points.size() < 3)
-    throw InputError({source}, fmt::format("a fit needs at least 3 points, the trace has {}", trace.points.size()));
-  FittedMicrotubule mt = segment_trace(trace, options);
-  FitResult r = estimate_rates({mt}, options, source);
-  return options.detection_correction ? correct_for_detection(r, {sampling_model(mt)}, options) : r;
+  return fit_traces({""}, {trace}, options, source).result;
 }
 
 std::string fit_result_json(const FitResult& r) {

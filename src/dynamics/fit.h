@@ -99,16 +99,6 @@ struct FitResult {
   bool pauses_from_noise = false;  // the pauses found are no more than the noise makes: pause_per_s is 0
 };
 
-// What a sampled trace's fit needs to simulate it again (step 3).
-struct SamplingModel {
-  double duration_s = 0.0, interval_s = 0.0, noise_um = 0.0, initial_length_um = 0.0;
-};
-SamplingModel sampling_model(const FittedMicrotubule& mt);
-
-// Step 3 on a result from estimate_rates over sampled traces with these sampling models.
-FitResult correct_for_detection(const FitResult& found, const std::vector<SamplingModel>& sampling,
-                                const FitOptions& options);
-
 struct FitReport {
   FitResult result;
   std::vector<FittedMicrotubule> microtubules;
@@ -123,8 +113,12 @@ FittedMicrotubule segment_trace(const LengthTrace& trace, const FitOptions& opti
 FitResult estimate_rates(const std::vector<FittedMicrotubule>& microtubules, const FitOptions& options,
                          const std::string& source = "");
 
-// Segment and estimate one trace. Throws InputError when it cannot be fitted (fewer than 3 points, no
-// growth or no shrinkage).
+// Steps 1 to 3 on sampled traces, one per microtubule (`ids` names them; step 3 unless
+// options.detection_correction is off). Throws InputError naming `source` when a trace has fewer than 3
+// points or there is no growth or no shrinkage.
+FitReport fit_traces(const std::vector<std::string>& ids, const std::vector<LengthTrace>& traces,
+                     const FitOptions& options, const std::string& source = "");
+// fit_traces on one trace.
 FitResult fit_instability(const LengthTrace& trace, const FitOptions& options = {}, const std::string& source = "");
 
 std::string fit_result_json(const FitResult& r);

@@ -16,8 +16,8 @@ namespace tubule {
 namespace {
 
 constexpr std::size_t kMaxErrors = 20;
-constexpr double kMaxLengthUm = 1e5;  // as trace_csv.cpp
-constexpr double kMaxTimeS = 1e9;
+constexpr double kMaxLengthUm = kMaxTraceLengthUm;
+constexpr double kMaxTimeS = kMaxTraceTimeS;
 
 struct Line {
   int number = 0;
@@ -311,9 +311,9 @@ FitInput read_fit_input(const std::filesystem::path& path, const FitUnits& units
 }
 
 FitReport fit_dynamics(const FitInput& input, const FitOptions& options) {
-  FitReport report;
-  report.source = input.source;
   if (input.form == FitInputForm::Events) {
+    FitReport report;
+    report.source = input.source;
     const double pause_speed = options.pause_um_per_min / 60.0;
     for (std::size_t m = 0; m < input.ids.size(); ++m) {
       FittedMicrotubule mt;
@@ -340,14 +340,7 @@ FitReport fit_dynamics(const FitInput& input, const FitOptions& options) {
     report.result = estimate_rates(report.microtubules, options, input.source);
     return report;
   }
-  std::vector<SamplingModel> sampling;
-  for (std::size_t m = 0; m < input.traces.size(); ++m) {
-    report.microtubules.push_back(segment_trace(input.traces[m], options, input.ids[m]));
-    sampling.push_back(sampling_model(report.microtubules.back()));
-  }
-  report.result = estimate_rates(report.microtubules, options, input.source);
-  if (options.detection_correction) report.result = correct_for_detection(report.result, sampling, options);
-  return report;
+  return fit_traces(input.ids, input.traces, options, input.source);
 }
 
 }  // namespace tubule

@@ -14,10 +14,8 @@ namespace tubule {
 namespace {
 
 constexpr std::size_t kMaxErrors = 20;
-// Bounds of what a trace may hold: far beyond any measurement, near enough that the cap generator's
-// row counts and the scene's memory estimate stay finite integers.
-constexpr double kMaxLengthUm = 1e5;
-constexpr double kMaxTimeS = 1e9;
+constexpr double kMaxLengthUm = kMaxTraceLengthUm;
+constexpr double kMaxTimeS = kMaxTraceTimeS;
 
 using csv::parse_number;
 using csv::split;

@@ -13,6 +13,11 @@
 
 namespace tubule {
 
+// Bounds of what a trace may hold (here and in fit_input.h's tables): far beyond any measurement, near
+// enough that the cap generator's row counts and the scene's memory estimate stay finite integers.
+inline constexpr double kMaxTraceLengthUm = 1e5;
+inline constexpr double kMaxTraceTimeS = 1e9;
+
 // Throws InputError naming `source_name` and the line of each problem.
 LengthTrace parse_length_trace_csv(std::string_view text, std::string_view source_name);
 LengthTrace read_length_trace_csv(const std::filesystem::path& path);
