@@ -4,6 +4,8 @@
 // fibers that appear or vanish are born and die, and plus-end states give the phase.
 #include "fiber/cytosim.h"
 #include "cap/microtubules.h"
+#include "core/colour.h"
+#include "export/simularium.h"
 #include "model/model.h"
 #include "scene/scene_io.h"
 #include "test_paths.h"
@@ -11,7 +13,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <sstream>
 
 namespace tubule {
 namespace {
@@ -176,6 +180,37 @@ TEST(Cytosim, FibersAreBornAndDieAndTakeTheirEndStates) {
             "e.txt:1: frame 7 is not a frame of the points report p.txt");
   EXPECT_EQ(error_of([&] { parse_cytosim_ends("% frame 0\n1 9 0.2 4 0 0 0 1 0 0\n", "e.txt", r); }),
             "e.txt:2: fiber 9 is not in the points report p.txt");
+}
+
+// The Simularium export of the aster: typeMapping's CSS colours are the sRGB encoding of the linear
+// colours (the viewer reads "#rrggbb" as sRGB), not the linear values scaled to 255.
+TEST(Simularium, TypeColoursAreSrgbEncoded) {
+  EXPECT_EQ(linear_to_srgb8(0.0f), 0);
+  EXPECT_EQ(linear_to_srgb8(0.002f), 7);  // the linear toe: 12.92 x
+  EXPECT_EQ(linear_to_srgb8(0.5f), 188);
+  EXPECT_EQ(linear_to_srgb8(1.0f), 255);
+  EXPECT_EQ(linear_to_srgb8(2.0f), 255);
+  SceneReadResult read = read_scene_file(test::scenes_dir() / "cytosim-aster.toml");
+  Model model = build_model(read.scene);
+  SimulariumOptions o;  // frame 0 only
+  o.growing_colour = Vec3(0.5f);
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "tubule_colours_test.simularium";
+  write_simularium(path, model, o);
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::filesystem::remove(path);
+  auto colour_of = [&](const std::string& type) {
+    const std::string name = "\"name\":\"" + type + "\"";
+    const std::size_t at = text.str().find(name);
+    if (at == std::string::npos) return std::string("(no type ") + type + ")";
+    const std::size_t c = text.str().find("\"color\":\"", at);
+    return c == std::string::npos ? std::string("(no colour)") : text.str().substr(c + 9, 7);
+  };
+  EXPECT_EQ(colour_of("microtubule#growing"), "#bcbcbc");    // linear 0.5 grey
+  EXPECT_EQ(colour_of("microtubule#shrinking"), "#7cadf6");  // linear (0.20, 0.42, 0.92), the default blue
+  EXPECT_EQ(colour_of("microtubule#paused"), "#e1dac4");     // linear (0.75, 0.70, 0.55)
+  EXPECT_EQ(colour_of("tubulin#GTP"), "#f9e56c");            // linear (0.95, 0.78, 0.15), the default yellow
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "export/simularium.h"
 
 #include "core/atomic_file.h"
+#include "core/colour.h"
 #include "core/error.h"
 
 #include <fmt/format.h>
@@ -90,9 +91,10 @@ std::map<DimerKey, Dimer> end_dimers(const Frame& f, std::int64_t every) {
   return out;
 }
 
-std::string hex_colour(const Vec3& c) {
-  auto byte = [](float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
-  return fmt::format("#{:02x}{:02x}{:02x}", byte(c.x), byte(c.y), byte(c.z));
+// CSS "#rrggbb" is sRGB (the viewer reads it so): a linear colour is encoded, not scaled.
+std::string hex_colour(const Vec3& linear) {
+  return fmt::format("#{:02x}{:02x}{:02x}", linear_to_srgb8(linear.x), linear_to_srgb8(linear.y),
+                     linear_to_srgb8(linear.z));
 }
 
 int type_of(GrowthPhase p) {

@@ -45,7 +45,8 @@ struct SimulariumOptions {
   std::int64_t tubulin_every = 1;                // keep one in this many cap and free dimers (by identity)
   std::uint64_t max_bytes = 1000000000ull;       // refuse larger files
   std::optional<SimulariumCamera> camera;        // none: the viewer's default
-  // Colours (typeMapping geometry.color, "#rrggbb"): linear RGB in [0, 1] as the renderer uses them.
+  // Colours: linear RGB in [0, 1] as the renderer uses them, written to typeMapping geometry.color as
+  // "#rrggbb" in sRGB (the sRGB transfer, core/colour.h: linear 0.5 is #bc).
   Vec3 growing_colour{0.95f, 0.78f, 0.15f}, shrinking_colour{0.20f, 0.42f, 0.92f}, paused_colour{0.75f, 0.70f, 0.55f};
   Vec3 gtp_colour{0.95f, 0.78f, 0.15f}, gdp_colour{0.20f, 0.42f, 0.92f};
 };
