@@ -8,6 +8,7 @@
 #include "fiber/cytosim.h"
 #include "fuzz_common.h"
 
+#include <cmath>
 #include <cstdint>
 #include <string_view>
 
@@ -46,8 +47,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (std::size_t i = 0; i < report.frames.size() && i < 64; ++i) {
       const double t = tubule::cytosim_frame_time(report, i, {});
       for (double dt : {-0.25, 0.0, 0.5}) {
-        for (double s : {0.0, 0.5 * f.length_nm(), f.length_nm()}) sum += f.sample(s, t + dt).position_nm.x;
-        sum += track.sample(t + dt).length_um;
+        for (double s : {0.0, 0.5 * f.length_nm(), f.length_nm()}) {
+          const tubule::FiberSample fs = f.sample(s, t + dt);
+          // A frame that is not finite would reach the lattice and the exports (as "nan" in JSON).
+          if (!std::isfinite(fs.position_nm.x + fs.position_nm.y + fs.position_nm.z) ||
+              !std::isfinite(fs.tangent.x + fs.tangent.y + fs.tangent.z) ||
+              !std::isfinite(fs.normal.x + fs.normal.y + fs.normal.z))
+            tubule::fuzz::fail("a Cytosim fiber's sample is not finite");
+          sum += fs.position_nm.x;
+        }
+        const double length = track.sample(t + dt).length_um;
+        if (!std::isfinite(length)) tubule::fuzz::fail("a Cytosim fiber's length is not finite");
+        sum += length;
       }
     }
   }

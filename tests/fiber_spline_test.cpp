@@ -196,3 +196,28 @@ TEST(Fiber, MotionDisplacesPerpendicularlySoAStraightFiberBarelyStretches) {
 
 }  // namespace
 }  // namespace tubule
+
+namespace tubule {
+namespace {
+
+// A fiber that turns back between two keys (a report can say so): halfway, the two keys' tangents cancel.
+// The frame stays finite and unit (the nearer key's), instead of 0 / 0.
+TEST(FiberKeys, AFiberThatTurnsBackBetweenKeysKeepsAFiniteFrame) {
+  std::vector<std::vector<DVec3>> shapes = {{{0, 0, 0}, {1000, 0, 0}}, {{1000, 0, 0}, {0, 0, 0}}};
+  Fiber f = Fiber::keyed({0.0, 1.0}, shapes, 1000.0);
+  for (double t : {0.0, 0.5, 1.0}) {
+    for (double s : {0.0, 500.0, 1000.0}) {
+      FiberSample x = f.sample(s, t);
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_TRUE(std::isfinite(x.position_nm[c])) << t << " " << s;
+        EXPECT_TRUE(std::isfinite(x.tangent[c])) << t << " " << s;
+        EXPECT_TRUE(std::isfinite(x.normal[c])) << t << " " << s;
+      }
+      EXPECT_NEAR(glm::length(x.tangent), 1.0f, 1e-4f) << t << " " << s;
+      EXPECT_NEAR(glm::length(x.normal), 1.0f, 1e-4f) << t << " " << s;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tubule

@@ -81,25 +81,20 @@ Fiber straight_fiber(const MicrotubulesParams& p, std::size_t k, std::size_t n, 
 }  // namespace
 
 LengthTrack length_track_of(const std::vector<FiberLengthKey>& keys) {
+  // Phases from the slopes (as a measured trace's), then the plus-end states where the report gives them.
   LengthTrace trace;
+  for (const FiberLengthKey& key : keys) trace.points.push_back({key.t_s, key.length_um});
+  trace.phases = LengthTrack::from_points(trace.points).phases();
   for (std::size_t k = 0; k < keys.size(); ++k) {
-    trace.points.push_back({keys[k].t_s, keys[k].length_um});
-    GrowthPhase g = GrowthPhase::Paused;
     switch (keys[k].state) {
-      case FiberEndState::Growing: g = GrowthPhase::Growing; break;
-      case FiberEndState::Shrinking: g = GrowthPhase::Shrinking; break;
-      case FiberEndState::Paused: g = GrowthPhase::Paused; break;
-      case FiberEndState::BySlope:
-        if (k + 1 < keys.size()) {
-          const double slope = (keys[k + 1].length_um - keys[k].length_um) / (keys[k + 1].t_s - keys[k].t_s);
-          g = slope > 1e-9 ? GrowthPhase::Growing : (slope < -1e-9 ? GrowthPhase::Shrinking : GrowthPhase::Paused);
-        } else if (k > 0) {
-          g = trace.phases.back();
-        }
-        break;
+      case FiberEndState::Growing: trace.phases[k] = GrowthPhase::Growing; break;
+      case FiberEndState::Shrinking: trace.phases[k] = GrowthPhase::Shrinking; break;
+      case FiberEndState::Paused: trace.phases[k] = GrowthPhase::Paused; break;
+      case FiberEndState::BySlope: break;
     }
-    trace.phases.push_back(g);
   }
+  // The last key starts no piece: it repeats the phase before it, given or from the slope.
+  if (keys.size() >= 2 && keys.back().state == FiberEndState::BySlope) trace.phases.back() = trace.phases[keys.size() - 2];
   return LengthTrack::from_trace(trace);
 }
 
@@ -142,8 +137,8 @@ CapModel build_microtubules(const MicrotubulesParams& p, double duration_s, std:
     model.microtubules[k] = build_cap_microtubule(static_cast<std::int32_t>(k), std::move(fibers[k]), std::move(lattices[k]),
                                                   noise, std::move(tracks[k]), p.cap, seed, rest);
     // A simulated fiber bends far more between its keys than the motion noise does: its displacement is
-    // tabled every 20 nm (linear in between: under 0.5 nm off for curvatures up to ~10 /um).
-    if (keyed) model.microtubules[k].motion_step_nm = 20.0;
+    // tabled as finely as the fiber itself (linear in between: under 0.5 nm off for curvatures up to ~10 /um).
+    if (keyed) model.microtubules[k].motion_step_nm = kFiberTableSpacingNm;
   }
   return model;
 }

@@ -259,7 +259,6 @@ Fiber::MotionAt Fiber::motion_at(double t) const {
     // Catmull-Rom in time as weights on the keys j-1, j, j+1, j+2 of the piece [t_j, t_j+1] holding t.
     const std::vector<double>& T = k->t_s;
     const std::size_t n = T.size();
-    for (std::size_t q = 0; q < 4; ++q) m.key[q] = 0, m.weight[q] = 0.0;
     if (n == 1 || t <= T.front() || t >= T.back()) {
       m.key[1] = (n == 1 || t <= T.front()) ? 0 : n - 1;
       m.weight[1] = 1.0;
@@ -297,8 +296,17 @@ void Fiber::displaced_node(std::size_t i, const MotionAt& m, DVec3& p, Vec3& tan
       t += static_cast<float>(m.weight[q]) * k->tan[m.key[q]][i];
       n += static_cast<float>(m.weight[q]) * k->nor[m.key[q]][i];
     }
-    tan = glm::normalize(t);
-    nor = glm::normalize(n - glm::dot(n, tan) * tan);
+    // Blended tangents cancel where a fiber turns back between two keys (a crafted report can do it):
+    // take the nearest key's frame there rather than divide by zero.
+    const std::size_t nearest = m.weight[2] > m.weight[1] ? m.key[2] : m.key[1];
+    tan = glm::dot(t, t) > 1e-12f ? glm::normalize(t) : k->tan[nearest][i];
+    Vec3 ortho = n - glm::dot(n, tan) * tan;
+    if (glm::dot(ortho, ortho) > 1e-12f) {
+      nor = glm::normalize(ortho);
+    } else {
+      Vec3 key_normal = k->nor[nearest][i] - glm::dot(k->nor[nearest][i], tan) * tan;
+      nor = glm::dot(key_normal, key_normal) > 1e-12f ? glm::normalize(key_normal) : k->nor[nearest][i];
+    }
     return;
   }
   double s = (i + 1 == pos_.size()) ? length_nm_ : ds_ * static_cast<double>(i);
