@@ -276,6 +276,15 @@ std::vector<BadInput> catalogue() {
        {S + ":\\d+:\\d+: 'fibers.cytosim_report' = \"r.txt\": \\S*r.txt:7: column 3: 'nan' is not a finite number"}},
       {"cytosim_absurd_coordinate", {{"s.toml", cytosim("r.txt")}, {"r.txt", kReport + "1 1e300 0 0\n"}},
        "export " + S + " --format simularium -o {dir}/x.simularium", {"\\S*r.txt:7: column 2: 1e\\+300 is out of range"}},
+      {"cytosim_frame_number_huge", {{"s.toml", cytosim("r.txt")}, {"r.txt", kReport + "% frame 9000000000\n"}},
+       "validate " + S, {S + ":\\d+:\\d+: 'fibers.cytosim_report' = \"r.txt\": \\S*r.txt:7: frame 9000000000 is out of range"}},
+      {"cytosim_vertex_beyond_a_metre_in_nm",  // 5000 report units are fine, 5000 mm are not
+       {{"s.toml", cytosim("r.txt", "cytosim_unit_nm = 1e6\n")},
+        {"r.txt", "% frame 0\n% time 0\n% identity posX posY posZ\n% fiber f1:1 0.1\n1 0 0 0\n1 0 0 0.0001\n"
+                  "% frame 1\n% time 1\n% fiber f1:1 0.1\n1 0 0 0\n\n1 0 5000 0.0001\n"}},
+       "validate " + S,
+       {S + ":\\d+:\\d+: 'fibers.cytosim_report' = \"r.txt\": \\S*r.txt:12: fiber 1: coordinate y of this vertex, 5000 "
+            "report units, is 5e\\+09 nm: beyond 1e\\+09 nm"}},
       {"cytosim_vertex_of_another_fiber", {{"s.toml", cytosim("r.txt")}, {"r.txt", kReport + "2 0.2 0 0\n"}},
        "validate " + S, {"r.txt:7: the vertex row's identity '2' is not the fiber's, 1"}},
       {"cytosim_times_decrease", {{"s.toml", cytosim("r.txt")}, {"r.txt", kReport + "% frame 1\n% time -1\n"}},

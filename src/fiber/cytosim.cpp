@@ -17,6 +17,7 @@ namespace tubule {
 namespace {
 
 constexpr double kMaxCoordinate = 1e6;  // report units: a metre in um, far beyond any simulation
+constexpr std::int64_t kMaxFrameNumber = 1'000'000'000;  // frame numbers (x the frame interval: report seconds)
 
 std::vector<std::string_view> split_words(std::string_view s) {
   std::vector<std::string_view> out;
@@ -127,6 +128,9 @@ CytosimReport parse_cytosim_points(std::string_view text, const std::string& fil
       std::int64_t number = 0;
       if (w.size() < 2 || !parse_int(w[1], number))
         err(n, fmt::format("'% frame' needs the frame number, e.g. '% frame 0' (got '{}')", shown(line)));
+      if (number < -kMaxFrameNumber || number > kMaxFrameNumber)
+        err(n, fmt::format("frame {} is out of range (frame numbers are at most {:g} in size)", number,
+                           static_cast<double>(kMaxFrameNumber)));
       if (!r.frames.empty() && number <= r.frames.back().number)
         err(n, fmt::format("frame {} after frame {}: frame numbers must increase", number, r.frames.back().number));
       r.frames.push_back({number, 0.0, false, n});
@@ -170,7 +174,7 @@ CytosimReport parse_cytosim_points(std::string_view text, const std::string& fil
       if (t.class_name != ref.substr(0, c))
         err(n, fmt::format("fiber {} is of class '{}' here and of class '{}' before", id, shown(ref.substr(0, c)),
                            t.class_name));
-      t.states.push_back({r.frames.size() - 1, {}, n, -1});
+      t.states.push_back({.frame = r.frames.size() - 1, .line = n});
       current = &t.states.back();
       current_id = id;
     } else if (w[0] == "end") {
@@ -201,6 +205,7 @@ CytosimReport parse_cytosim_points(std::string_view text, const std::string& fil
         err(n, fmt::format("column {}: {} is out of range (at most {:g} in size)", k + 1, x[k - 1], kMaxCoordinate));
     }
     current->points.push_back({x[0], x[1], dims == 3 ? x[2] : 0.0});
+    current->point_lines.push_back(n);
   };
   finish_fiber(for_each_line(text, comment, vertex));
   if (r.frames.empty())
@@ -336,6 +341,16 @@ FiberNetwork build_cytosim_network(const CytosimReport& report, const CytosimSet
     std::vector<FiberLengthKey> keys;
     double longest = 0.0;
     for (const CytosimFiberState& st : track.states) {
+      for (std::size_t v = 0; v < st.points.size(); ++v) {
+        const DVec3 x = st.points[v] * s.unit_nm;
+        for (int a = 0; a < 3; ++a)
+          if (std::abs(x[a]) > kMaxCytosimPlaceNm)
+            throw InputError({report.file, v < st.point_lines.size() ? st.point_lines[v] : st.line},
+                             fmt::format("fiber {}: coordinate {} of this vertex, {:g} report units, is {:.4g} nm: "
+                                         "beyond {:g} nm, a metre (is cytosim_unit_nm = {:g} nm per report unit "
+                                         "right?)",
+                                         track.id, "xyz"[a], st.points[v][a], x[a], kMaxCytosimPlaceNm, s.unit_nm));
+      }
       if (const double L = polyline_nm(st.points, s.unit_nm); L > kMaxCytosimFiberNm)
         throw InputError({report.file, st.line},
                          fmt::format("fiber {} is {:.4g} um long in frame {}: more than a millimetre (is cytosim_unit_nm = "

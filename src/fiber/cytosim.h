@@ -15,8 +15,9 @@
 // [stateM posM dirM]` (header `% class identity length stateP ...`), the plus-end state 0 white (static),
 // 1 green (growing), 2 yellow, 3 orange, 4 red (shrinking); matched to the fibers by identity and frame.
 //
-// Every malformed line is an InputError at file:line (nothing is guessed); numbers must be finite and
-// within 1e6 report units; frame times must increase. The reader is one pass over the lines.
+// Every malformed line is an InputError at file:line (nothing is guessed); numbers must be finite,
+// coordinates within 1e6 report units, frame numbers within 1e9 in size and times within 1e9 s; frame
+// times must increase. The reader is one pass over the lines.
 //
 // The fibers over time (build_cytosim_network): the vertices of each report frame, times the units
 // factor, are the fiber's shape at that frame's time (a natural cubic spline through them, which passes
@@ -43,6 +44,7 @@ namespace tubule {
 struct CytosimFiberState {
   std::size_t frame = 0;         // index into CytosimReport::frames
   std::vector<DVec3> points;     // report units, minus end first
+  std::vector<int> point_lines;  // the line of each vertex
   int line = 0;                  // of its `% fiber` line
   int plus_end_state = -1;       // from report fiber:end; -1 = not given
 };
@@ -90,10 +92,13 @@ double cytosim_frame_time(const CytosimReport& report, std::size_t k, const Cyto
 // Longest fiber build_cytosim_network takes: a millimetre, beyond any cell (a longer one is most likely a
 // wrong cytosim_unit_nm); it bounds a shape's arc-length table to 50,000 nodes.
 inline constexpr double kMaxCytosimFiberNm = 1e6;
+// Largest coordinate of a vertex, in nm (report units x cytosim_unit_nm): a metre, as a scene's places
+// (scene/describe.h kMaxPlaceNm).
+inline constexpr double kMaxCytosimPlaceNm = 1e9;
 
 // The fibers over time and their lengths (FiberNetwork::lengths), fiber.id = its index; unbounded
-// compartment. Throws InputError for a report that gives no usable fiber, or a fiber longer than
-// kMaxCytosimFiberNm (at its line).
+// compartment. Throws InputError for a report that gives no usable fiber, a vertex beyond
+// kMaxCytosimPlaceNm (at the vertex's line) or a fiber longer than kMaxCytosimFiberNm (at its line).
 FiberNetwork build_cytosim_network(const CytosimReport& report, const CytosimSettings& settings);
 // What build_cytosim_network will hold: every shape's table (48 bytes a node every 20 nm of the fiber's
 // longest length), for the scene's memory check.
