@@ -297,7 +297,10 @@ std::vector<BadInput> catalogue() {
        "validate " + S, {S + ":\\d+:\\d+: fiber class 'f9' is not in the report \\S*r.txt, whose classes are f1"}},
       {"cytosim_end_state_out_of_range",
        {{"s.toml", cytosim("r.txt", "cytosim_end_report = \"e.txt\"\n")}, {"r.txt", kReport}, {"e.txt", "% frame 0\n1 1 0.1 7 0 0 0 1 0 0\n"}},
-       "validate " + S, {"e.txt:2: column 4: '7' is not a Cytosim end state"}},
+       "validate " + S,  // at the key that names the end report (line 7 of the scene), not at cytosim_report
+       {S + ":7:\\d+: 'fibers.cytosim_end_report' = \"e.txt\": \\S*e.txt:2: column 4: '7' is not a Cytosim end state"}},
+      {"cytosim_end_report_missing", {{"s.toml", cytosim("r.txt", "cytosim_end_report = \"nope.txt\"\n")}, {"r.txt", kReport}},
+       "validate " + S, {S + ":7:\\d+: 'fibers.cytosim_end_report' = \"nope.txt\": not found"}},
       // --- Simularium export ---
       {"simularium_to_stdout", {{"s.toml", kTube}}, "export " + S + " --format simularium", {"-o FILE.simularium"}},
       {"simularium_fiber_step_nan", {{"s.toml", kTube}}, "export " + S + " --format simularium --fiber-step nan -o {dir}/x.simularium",

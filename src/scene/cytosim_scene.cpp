@@ -24,10 +24,18 @@ CytosimSettings cytosim_settings(const FiberNetworkParams& p) {
   return {p.cytosim_unit_nm, p.cytosim_time_scale, p.cytosim_frame_interval_s, p.cytosim_classes};
 }
 
-CytosimReport load_cytosim_report(const FiberNetworkParams& p, const std::string& scene_source) {
-  CytosimReport r = read_cytosim_points(found(p.cytosim_report, "cytosim_report", scene_source));
+CytosimReport load_cytosim_points_report(const FiberNetworkParams& p, const std::string& scene_source) {
+  return read_cytosim_points(found(p.cytosim_report, "cytosim_report", scene_source));
+}
+
+void add_cytosim_end_report(const FiberNetworkParams& p, const std::string& scene_source, CytosimReport& report) {
   if (!p.cytosim_end_report.empty())
-    read_cytosim_ends(found(p.cytosim_end_report, "cytosim_end_report", scene_source), r);
+    read_cytosim_ends(found(p.cytosim_end_report, "cytosim_end_report", scene_source), report);
+}
+
+CytosimReport load_cytosim_report(const FiberNetworkParams& p, const std::string& scene_source) {
+  CytosimReport r = load_cytosim_points_report(p, scene_source);
+  add_cytosim_end_report(p, scene_source, r);
   return r;
 }
 

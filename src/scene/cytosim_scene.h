@@ -15,5 +15,9 @@ CytosimSettings cytosim_settings(const FiberNetworkParams& p);
 // Reads cytosim_report (and cytosim_end_report when given). Throws InputError: a file that is not found
 // (naming the key and where it was looked for), or the report's own errors at file:line.
 CytosimReport load_cytosim_report(const FiberNetworkParams& p, const std::string& scene_source);
+// Its two steps, for validation to tell which key an error is about: the points report alone, then the
+// end report's states added (nothing when cytosim_end_report is empty).
+CytosimReport load_cytosim_points_report(const FiberNetworkParams& p, const std::string& scene_source);
+void add_cytosim_end_report(const FiberNetworkParams& p, const std::string& scene_source, CytosimReport& report);
 
 }  // namespace tubule

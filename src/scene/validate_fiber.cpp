@@ -71,26 +71,41 @@ std::optional<VoxelMask> checked_mask(const MaskParams& m, const SceneLocations&
   return mask;
 }
 
-// Reads the Cytosim reports and builds their fibers, reporting problems at the key that names the file,
-// each with the report's own file:line.
+// Reads the Cytosim reports and builds their fibers, reporting problems at the key that names the file
+// (fibers.cytosim_report, or fibers.cytosim_end_report for the end report's), each with the report's own
+// file:line.
 void validate_cytosim(const FiberNetworkParams& f, const SceneLocations& where, std::vector<Diagnostic>& errors) {
-  const char* key = f.cytosim_report.empty() ? "fibers.source" : "fibers.cytosim_report";
-  try {
-    CytosimReport report = load_cytosim_report(f, where.file);
-    const double bytes = cytosim_network_bytes(report, cytosim_settings(f));
-    const std::size_t before = errors.size();
-    check_fits_memory(where, errors, "fibers.cytosim_report", fmt::format("\"{}\"", f.cytosim_report),
-                      fmt::format("{} fibers over {} frames", report.fibers.size(), report.frames.size()), bytes,
-                      "the report (fewer fibers, frames or classes: cytosim_classes)");
-    if (errors.size() == before) build_cytosim_network(report, cytosim_settings(f));
-  } catch (const InputError& e) {
+  auto report_errors = [&](const InputError& e, const char* key, const std::string& value) {
     for (const Diagnostic& d : e.diagnostics()) {
       // A problem inside a report keeps its own file:line after the key that names the report.
-      std::string msg = d.where.file.empty()
-                            ? d.message
-                            : fmt::format("'fibers.cytosim_report' = \"{}\": {}", f.cytosim_report, d.to_string());
+      std::string msg =
+          d.where.file.empty() ? d.message : fmt::format("'{}' = \"{}\": {}", key, value, d.to_string());
       errors.push_back({where.at(key), std::move(msg)});
     }
+  };
+  const char* key = f.cytosim_report.empty() ? "fibers.source" : "fibers.cytosim_report";
+  std::optional<CytosimReport> report;
+  try {
+    report = load_cytosim_points_report(f, where.file);
+  } catch (const InputError& e) {
+    report_errors(e, key, f.cytosim_report);
+    return;
+  }
+  try {
+    add_cytosim_end_report(f, where.file, *report);
+  } catch (const InputError& e) {
+    report_errors(e, "fibers.cytosim_end_report", f.cytosim_end_report);
+    return;
+  }
+  try {
+    const double bytes = cytosim_network_bytes(*report, cytosim_settings(f));
+    const std::size_t before = errors.size();
+    check_fits_memory(where, errors, "fibers.cytosim_report", fmt::format("\"{}\"", f.cytosim_report),
+                      fmt::format("{} fibers over {} frames", report->fibers.size(), report->frames.size()), bytes,
+                      "the report (fewer fibers, frames or classes: cytosim_classes)");
+    if (errors.size() == before) build_cytosim_network(*report, cytosim_settings(f));
+  } catch (const InputError& e) {
+    report_errors(e, key, f.cytosim_report);
   }
 }
 
