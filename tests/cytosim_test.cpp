@@ -182,6 +182,25 @@ TEST(Cytosim, FibersAreBornAndDieAndTakeTheirEndStates) {
             "e.txt:2: fiber 9 is not in the points report p.txt");
 }
 
+// The memory check of a Cytosim scene counts the report's fibers (one microtubule each, at most) and
+// its longest fiber; more microtubules than fibers is a warning naming the report.
+TEST(Cytosim, MoreMicrotubulesThanTheReportsFibersIsAWarning) {
+  const std::string scene =
+      "[fibers]\nsource = \"cytosim\"\ncytosim_report = \"" + test::data_file("cytosim/aster_pull3D_fiber_points.txt").string() +
+      "\"\ncytosim_classes = \"f1\"\n[microtubules]\nlayout = \"network\"\ncount = ";
+  SceneReadResult three = read_scene_string(scene + "3\n", "a.toml");
+  EXPECT_TRUE(three.warnings.empty()) << three.warnings.front().to_string();
+  SceneReadResult five = read_scene_string(scene + "5\n", "a.toml");
+  ASSERT_EQ(five.warnings.size(), 1u);
+  EXPECT_NE(five.warnings[0].to_string().find("a.toml:7:9: 'microtubules.count' = 5 is more than the 3 fibers (of the "
+                                              "classes taken) of 'fibers.cytosim_report'"),
+            std::string::npos)
+      << five.warnings[0].to_string();
+  // 100,000 microtubules on three fibers are three microtubules: they fit in memory (as 100,000 of
+  // fibers.max_length_um, a key of random walks, they would not).
+  EXPECT_EQ(read_scene_string(scene + "100000\n", "a.toml").warnings.size(), 1u);
+}
+
 // The Simularium export of the aster: typeMapping's CSS colours are the sRGB encoding of the linear
 // colours (the viewer reads "#rrggbb" as sRGB), not the linear values scaled to 255.
 TEST(Simularium, TypeColoursAreSrgbEncoded) {

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace tubule {
 namespace {
@@ -140,8 +141,9 @@ static void validate_dynamics(const Scene& scene, const DynamicsParams& d, const
 
 // [microtubules]: the lattice, the length source (a measured trace is read here, so its errors carry
 // its own file and line) and the keys that must not be combined.
+// `cytosim`: the fibers of a Cytosim source, when its reports are sound (validate_fiber_scene).
 static void validate_microtubules(const Scene& scene, const SceneLocations& where, std::vector<Diagnostic>& errors,
-                                  std::vector<Diagnostic>& warnings) {
+                                  std::vector<Diagnostic>& warnings, const std::optional<CytosimFibers>& cytosim) {
   auto err = [&](const std::string& path, std::string msg) { errors.push_back({where.at(path), std::move(msg)}); };
   auto warn = [&](const std::string& path, std::string msg) { warnings.push_back({where.at(path), std::move(msg)}); };
   const MicrotubulesParams& m = *scene.microtubules;
@@ -163,21 +165,40 @@ static void validate_microtubules(const Scene& scene, const SceneLocations& wher
                        "as solid (lower the amplitude or the frequency)",
                        l.noise_amplitude_nm, l.noise_frequency_per_um, strain * l.dimer_length_nm / 2.0));
   }
-  // Line and aster fibers are fiber_length_um long; network fibers at most [fibers] max_length_um.
+  // Line and aster fibers are fiber_length_um long; network fibers at most [fibers] max_length_um, or
+  // the longest fiber of a Cytosim report, one microtubule on each of the first min(count, fibers).
   double max_length_um = m.fiber_length_um;
-  std::string max_length_key = "microtubules.fiber_length_um";
+  std::string max_length_key = "microtubules.fiber_length_um", lengths;
+  std::int64_t count = m.count;
+  bool sized = true;  // false: a Cytosim report with errors (they stand), no lattice to size
   if (m.layout == MicrotubuleLayout::Network) {
     if (!scene.fibers) {
       err("microtubules.layout", "'microtubules.layout' = \"network\" lays the microtubules along the fibers of a "
                                  "[fibers] table, and the scene has none");
       return;
     }
-    if (m.count > scene.fibers->count && scene.fibers->source == FiberSource::RandomWalk)
-      err("microtubules.count", fmt::format("'microtubules.count' = {} is more than the {} fibers of [fibers] "
-                                            "(layout = \"network\": one microtubule per fiber)",
-                                            m.count, scene.fibers->count));
-    max_length_um = scene.fibers->max_length_um;
-    max_length_key = "fibers.max_length_um";
+    if (scene.fibers->source == FiberSource::RandomWalk) {
+      if (m.count > scene.fibers->count)
+        err("microtubules.count", fmt::format("'microtubules.count' = {} is more than the {} fibers of [fibers] "
+                                              "(layout = \"network\": one microtubule per fiber)",
+                                              m.count, scene.fibers->count));
+      max_length_um = scene.fibers->max_length_um;
+      max_length_key = "fibers.max_length_um";
+    } else if (!cytosim) {
+      sized = false;
+      max_length_um = std::numeric_limits<double>::infinity();  // nothing to compare lengths with
+    } else {
+      const auto fibers = static_cast<std::int64_t>(cytosim->count);
+      if (m.count > fibers)
+        warn("microtubules.count", fmt::format("'microtubules.count' = {} is more than the {} fibers (of the classes "
+                                               "taken) of 'fibers.cytosim_report' = \"{}\": the scene has {} "
+                                               "microtubules (layout = \"network\": one per fiber)",
+                                               m.count, fibers, scene.fibers->cytosim_report, fibers));
+      count = std::min(m.count, fibers);
+      max_length_um = cytosim->longest_um;
+      max_length_key = "the longest fiber of fibers.cytosim_report";
+      lengths = fmt::format(" (the longest fiber of 'fibers.cytosim_report' = \"{}\")", scene.fibers->cytosim_report);
+    }
   }
   // The lattices' monomers to render. Assembled rows whose rest transforms are computed when needed (a
   // straight fiber, no lattice noise: cap.h RestTransforms) cost about 16 bytes a monomer (9 measured at
@@ -187,18 +208,21 @@ static void validate_microtubules(const Scene& scene, const SceneLocations& wher
   // at 24 GiB, as did 100,000 x 0.6 um.
   const LatticeSpec& l = m.lattice;
   const double per_um = 1000.0 / l.dimer_length_nm * static_cast<double>(l.protofilaments) * 2.0;
-  const double monomers = static_cast<double>(m.count) * max_length_um * per_um;
+  const double monomers = static_cast<double>(count) * max_length_um * per_um;
   const bool computed =
       m.layout != MicrotubuleLayout::Network && !(l.noise_amplitude_nm > 0.0 && l.noise_frequency_per_um > 0.0);
   const double written_per_mt =
       std::min(max_length_um, (m.cap.cap_length_nm.max_value() + m.cap.free_cloud_length_nm.max_value()) / 1000.0) *
       per_um;
   const double bytes =
-      monomers * (computed ? 16.0 : 128.0) + static_cast<double>(m.count) * (written_per_mt * 128.0 + 48.0 * 1024.0);
-  check_fits_memory(where, errors, "microtubules.count", std::to_string(m.count),
-                    fmt::format("microtubules up to {} um long hold up to {:.2g} tubulin monomers to render",
-                                max_length_um, monomers),
-                    bytes, fmt::format("'microtubules.count' or '{}'", max_length_key));
+      monomers * (computed ? 16.0 : 128.0) + static_cast<double>(count) * (written_per_mt * 128.0 + 48.0 * 1024.0);
+  if (sized)
+    check_fits_memory(where, errors, "microtubules.count", std::to_string(m.count),
+                      fmt::format("{}microtubules up to {:.4g} um long{} hold up to {:.2g} tubulin monomers to render",
+                                  count == m.count ? "" : fmt::format("{} ", count), max_length_um, lengths, monomers),
+                      bytes,
+                      lengths.empty() ? fmt::format("'microtubules.count' or '{}'", max_length_key)
+                                      : "'microtubules.count' or the report's fibers ('fibers.cytosim_classes')");
   // Stochastic histories keep every event from -warmup_s to the end: about 0.5 bytes per microtubule per
   // simulated second at the default rates (measured: 10,000 x 1.09e6 s, 5.2 GiB, 25 s), counted as 1.
   if (m.dynamics.source == LengthSource::Stochastic) {
@@ -310,8 +334,9 @@ void validate_scene(const Scene& scene, const SceneLocations& where, std::vector
   validate_follow(scene, where, errors);
   validate_orders(scene, where, warnings);
 
-  if (scene.fibers || scene.cell) validate_fiber_scene(scene, where, errors, warnings);
-  if (scene.microtubules) validate_microtubules(scene, where, errors, warnings);
+  std::optional<CytosimFibers> cytosim;
+  if (scene.fibers || scene.cell) cytosim = validate_fiber_scene(scene, where, errors, warnings);
+  if (scene.microtubules) validate_microtubules(scene, where, errors, warnings, cytosim);
   if (!scene.molecule.structure.empty() && resolve_data_path(scene.molecule.structure, where.file).empty()) {
     err("molecule.structure", fmt::format("'molecule.structure' = \"{}\": file not found (looked for it as given, beside "
                                           "the scene and in $TUBULE_DATA_DIR)",

@@ -73,8 +73,9 @@ std::optional<VoxelMask> checked_mask(const MaskParams& m, const SceneLocations&
 
 // Reads the Cytosim reports and builds their fibers, reporting problems at the key that names the file
 // (fibers.cytosim_report, or fibers.cytosim_end_report for the end report's), each with the report's own
-// file:line.
-void validate_cytosim(const FiberNetworkParams& f, const SceneLocations& where, std::vector<Diagnostic>& errors) {
+// file:line. Returns the fibers built (nothing when the reports have errors).
+std::optional<CytosimFibers> validate_cytosim(const FiberNetworkParams& f, const SceneLocations& where,
+                                              std::vector<Diagnostic>& errors) {
   auto report_errors = [&](const InputError& e, const char* key, const std::string& value) {
     for (const Diagnostic& d : e.diagnostics()) {
       // A problem inside a report keeps its own file:line after the key that names the report.
@@ -89,13 +90,13 @@ void validate_cytosim(const FiberNetworkParams& f, const SceneLocations& where, 
     report = load_cytosim_points_report(f, where.file);
   } catch (const InputError& e) {
     report_errors(e, key, f.cytosim_report);
-    return;
+    return std::nullopt;
   }
   try {
     add_cytosim_end_report(f, where.file, *report);
   } catch (const InputError& e) {
     report_errors(e, "fibers.cytosim_end_report", f.cytosim_end_report);
-    return;
+    return std::nullopt;
   }
   try {
     const double bytes = cytosim_network_bytes(*report, cytosim_settings(f));
@@ -103,16 +104,22 @@ void validate_cytosim(const FiberNetworkParams& f, const SceneLocations& where, 
     check_fits_memory(where, errors, "fibers.cytosim_report", fmt::format("\"{}\"", f.cytosim_report),
                       fmt::format("{} fibers over {} frames", report->fibers.size(), report->frames.size()), bytes,
                       "the report (fewer fibers, frames or classes: cytosim_classes)");
-    if (errors.size() == before) build_cytosim_network(*report, cytosim_settings(f));
+    if (errors.size() != before) return std::nullopt;
+    const FiberNetwork net = build_cytosim_network(*report, cytosim_settings(f));
+    CytosimFibers out;
+    out.count = net.fibers.size();
+    for (const Fiber& fiber : net.fibers) out.longest_um = std::max(out.longest_um, fiber.length_nm() / 1000.0);
+    return out;
   } catch (const InputError& e) {
     report_errors(e, key, f.cytosim_report);
   }
+  return std::nullopt;
 }
 
 }  // namespace
 
-void validate_fiber_scene(const Scene& scene, const SceneLocations& where, std::vector<Diagnostic>& errors,
-                          std::vector<Diagnostic>& warnings) {
+std::optional<CytosimFibers> validate_fiber_scene(const Scene& scene, const SceneLocations& where,
+                                                  std::vector<Diagnostic>& errors, std::vector<Diagnostic>& warnings) {
   auto err = [&](const std::string& path, std::string msg) { errors.push_back({where.at(path), std::move(msg)}); };
   std::optional<Compartment> comp;
   if (scene.cell) {
@@ -127,12 +134,9 @@ void validate_fiber_scene(const Scene& scene, const SceneLocations& where, std::
   } else {
     comp = Compartment();
   }
-  if (!scene.fibers) return;
+  if (!scene.fibers) return std::nullopt;
   const FiberNetworkParams& f = *scene.fibers;
-  if (f.source == FiberSource::Cytosim) {
-    validate_cytosim(f, where, errors);
-    return;  // the walk's keys and the compartment do not apply
-  }
+  if (f.source == FiberSource::Cytosim) return validate_cytosim(f, where, errors);  // the walk's keys do not apply
   if (const auto* s = std::get_if<SeedsParams>(&f.origin); s && s->seed.empty() && f.count > 0)
     err("fibers.origin", "'fibers.origin' of kind \"seeds\" needs at least one [[fibers.origin.seed]] table");
   if (const auto* s = std::get_if<SpindleParams>(&f.origin)) {
@@ -150,13 +154,14 @@ void validate_fiber_scene(const Scene& scene, const SceneLocations& where, std::
       where, errors, "fibers.count", std::to_string(f.count),
       fmt::format("fibers up to {} um long, {:.2g} um in all in steps of {} um", f.max_length_um, fiber_um, f.step_um),
       fiber_um * (6.0 + 0.3 / f.step_um) * 1024.0, "'fibers.count' or 'fibers.max_length_um'");
-  if (!comp) return;
+  if (!comp) return std::nullopt;
   for (const OriginPoint& o : origin_points(f.origin)) {
     if (!comp->contains(o.position_nm))
       err("fibers." + o.key, fmt::format("'fibers.{}': the origin at ({:g}, {:g}, {:g}) um is outside the compartment, {}",
                                          o.key, o.position_nm.x / 1000, o.position_nm.y / 1000, o.position_nm.z / 1000,
                                          comp->describe()));
   }
+  return std::nullopt;
 }
 
 }  // namespace tubule
