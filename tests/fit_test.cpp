@@ -79,14 +79,24 @@ FitInput observe_all(const Scenario& s, std::uint64_t seed) {
   return in;
 }
 
+// Seeds of the statistical experiments below. Under the sanitizers (a Debug build, ~20x slower, whose
+// point is memory and undefined behaviour) a quarter of them, with the same per-seed assertions.
+#ifdef TUBULE_SANITIZED
+constexpr int kSeeds = 4;
+#else
+constexpr int kSeeds = 12;
+#endif
+
 // Each rate within 15 % for every seed, and the truth inside the 95 % interval for about 95 % of them.
-void check_recovery(const Scenario& s, int seeds) {
+// Returns the results, seed by seed.
+std::vector<FitResult> check_recovery(const Scenario& s, int seeds = kSeeds) {
   const InstabilityParams& p = s.params;
   const double truth[4] = {p.growth_um_per_min, p.shrink_um_per_min, p.catastrophe_per_s, p.rescue_per_s};
   const char* names[4] = {"growth", "shrink", "catastrophe", "rescue"};
   int covered[4] = {0, 0, 0, 0}, total = 0;
+  std::vector<FitResult> results;
   for (int seed = 1; seed <= seeds; ++seed) {
-    FitResult r = fit_dynamics(observe_all(s, static_cast<std::uint64_t>(seed)), {}).result;
+    const FitResult& r = results.emplace_back(fit_dynamics(observe_all(s, static_cast<std::uint64_t>(seed)), {}).result);
     const RateEstimate* e[4] = {&r.growth_um_per_min, &r.shrink_um_per_min, &r.catastrophe_per_s, &r.rescue_per_s};
     for (int k = 0; k < 4; ++k) {
       EXPECT_NEAR(e[k]->value, truth[k], 0.15 * truth[k]) << s.name << " seed " << seed << ": " << names[k];
@@ -101,37 +111,36 @@ void check_recovery(const Scenario& s, int seeds) {
   // intervals miss the truth half the time (too narrow, or biased) fails.
   for (int k = 0; k < 4; ++k) EXPECT_GE(covered[k], seeds * 3 / 4) << s.name << ": " << names[k] << " interval";
   EXPECT_GE(total, static_cast<int>(0.85 * 4 * seeds)) << s.name;
+  return results;
 }
 
 TEST(Fit, InVivoRatesFromNoisyTracesSampledEvery2s) {
   // Cassimeris, Pryer & Salmon 1988 rates; 150 nm tip noise; three microtubules of 4 h each.
-  check_recovery({"in vivo, 2 s, 150 nm", rates(7.2, 17.3, 0.014, 0.044), 2.0, 0.15, 14400.0, 3}, 12);
+  check_recovery({"in vivo, 2 s, 150 nm", rates(7.2, 17.3, 0.014, 0.044), 2.0, 0.15, 14400.0, 3});
 }
 
 TEST(Fit, InVitroRatesFromNoisyTracesSampledEvery5s) {
   // Slow in vitro growth (1.5 um/min, Walker 1988's order) with runs of a few um; 200 nm noise; most
   // shrinkages reach the seed (regrowths, not rescues).
-  check_recovery({"in vitro, 5 s, 200 nm", rates(1.5, 20.0, 0.005, 0.03), 5.0, 0.2, 40000.0, 3}, 12);
+  check_recovery({"in vitro, 5 s, 200 nm", rates(1.5, 20.0, 0.005, 0.03), 5.0, 0.2, 40000.0, 3});
 }
 
-TEST(Fit, RatesOfATraceWithPauses) {
-  // Pauses (one per 100 s of movement, 20 s on average) at 1 s frames and 100 nm noise: the four
-  // speeds within 15 %, the frequencies and the pauses within 30 % (docs/science.md, "Limits").
-  // The noise is given, as a user who knows the localisation precision would: estimated, it comes out
-  // 25-35 % high here, the pauses too short to be pauses bending the runs (docs/science.md).
-  Scenario s{"pauses, 1 s, 100 nm", rates(3.0, 15.0, 0.01, 0.04, 0.01, 20.0), 1.0, 0.1, 20000.0, 2};
-  FitOptions given;
-  given.noise_um = 0.1;
-  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    FitResult r = fit_dynamics(observe_all(s, seed), given).result;
+TEST(Fit, RatesOfTracesWithPauses) {
+  // Pauses (one per 100 s of movement, 20 s on average) at 1 s frames and 100 nm noise, the noise
+  // estimated, four microtubules of 5.5 h (about 500 catastrophes per seed). Not yet what the issue
+  // asks (15 % for every rate; issue 21 is open): the frequencies come out ~4 % high on average and up
+  // to 20 % for one seed, the pause entry rate ~7 % low (docs/science.md, "Limits").
+  Scenario s{"pauses, 1 s, 100 nm", rates(3.0, 15.0, 0.01, 0.04, 0.01, 20.0), 1.0, 0.1, 20000.0, 4};
+  for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(kSeeds) / 2; ++seed) {
+    FitResult r = fit_dynamics(observe_all(s, seed), {}).result;
+    EXPECT_NEAR(r.noise_um, 0.1, 0.01) << seed;  // the short pauses do not pass for noise
     EXPECT_NEAR(r.growth_um_per_min.value, 3.0, 0.45) << seed;
     EXPECT_NEAR(r.shrink_um_per_min.value, 15.0, 2.25) << seed;
-    // Not yet within 15 %: with pauses the correction overshoots by up to ~30 % (issue 21, left open).
-    EXPECT_NEAR(r.catastrophe_per_s.value, 0.01, 0.003) << seed << "\n" << fit_result_text(r);
-    EXPECT_NEAR(r.rescue_per_s.value, 0.04, 0.012) << seed << "\n" << fit_result_text(r);
+    EXPECT_NEAR(r.catastrophe_per_s.value, 0.01, 0.0025) << seed << "\n" << fit_result_text(r);
+    EXPECT_NEAR(r.rescue_per_s.value, 0.04, 0.01) << seed << "\n" << fit_result_text(r);
     EXPECT_FALSE(r.pauses_from_noise) << seed;
-    EXPECT_NEAR(r.pause_per_s.value, 0.01, 0.003) << seed;
-    EXPECT_NEAR(r.pause_mean_s.value, 20.0, 6.0) << seed;
+    EXPECT_NEAR(r.pause_per_s.value, 0.01, 0.002) << seed << "\n" << fit_result_text(r);
+    EXPECT_NEAR(r.pause_mean_s.value, 20.0, 3.0) << seed << "\n" << fit_result_text(r);
   }
 }
 

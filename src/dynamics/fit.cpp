@@ -462,10 +462,12 @@ FittedMicrotubule segment_trace(const LengthTrace& trace, const FitOptions& opti
   mt.noise_um = mt.noise_estimated ? estimate_noise_um(mt.data) : options.noise_um;
   mt.events = TraceSegmenter(mt.data, mt.noise_um, options).run();
   if (mt.noise_estimated) {
-    // Once more with the noise of the samples about the fit (the neighbour estimate counts some of the
-    // switches, more so the sparser the sampling).
+    // Both estimates are consistent for white noise and both read structure as noise: the neighbour
+    // estimate the corners at switches (more so the sparser the sampling: 7 % high at 5 s frames), the
+    // residual one the stretches the fit leaves unmodelled (pauses too short to be pauses: 30 % high at
+    // 1 s frames with 20 s pauses). The smaller one is the better; once more with it if it is the residual's.
     double refined = residual_noise_um(mt.data, mt.events);
-    if (refined > 0 && std::abs(refined - mt.noise_um) > 0.02 * mt.noise_um) {
+    if (refined > 0 && refined < 0.98 * mt.noise_um) {
       mt.noise_um = refined;
       mt.events = TraceSegmenter(mt.data, mt.noise_um, options).run();
     }
