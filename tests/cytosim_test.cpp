@@ -5,6 +5,7 @@
 #include "fiber/cytosim.h"
 #include "cap/microtubules.h"
 #include "core/colour.h"
+#include "export/json_text.h"
 #include "export/simularium.h"
 #include "model/model.h"
 #include "scene/scene_io.h"
@@ -230,6 +231,8 @@ TEST(Simularium, TypeColoursAreSrgbEncoded) {
   EXPECT_EQ(colour_of("microtubule#shrinking"), "#7cadf6");  // linear (0.20, 0.42, 0.92), the default blue
   EXPECT_EQ(colour_of("microtubule#paused"), "#e1dac4");     // linear (0.75, 0.70, 0.55)
   EXPECT_EQ(colour_of("tubulin#GTP"), "#f9e56c");            // linear (0.95, 0.78, 0.15), the default yellow
+  // The title (the scene's file name) is a JSON string: quotes, backslashes and control characters escaped.
+  EXPECT_EQ(json_quoted("a\"b\\c\x01\n"), "\"a\\\"b\\\\c\\u0001\\u000a\"");
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // ("0:1junk" and "0.5:2" are errors, not their valid prefixes). Errors name the flag.
 #pragma once
 
+#include "core/csv_fields.h"
 #include "core/error.h"
 
 #include <CLI/CLI.hpp>
@@ -18,13 +19,8 @@
 
 namespace tubule::cli {
 
-// Parses all of `s` as an integer of type T; false for anything else ("", "1x", "1.5", " 1").
-template <class T>
-bool parse_whole(std::string_view s, T& value) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  auto r = std::from_chars(s.data(), s.data() + s.size(), value);
-  return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
-}
+// Parses all of `s` as a T; false for anything else ("", "1x", "1.5" for an integer, " 1").
+using csv::parse_whole;
 
 // A CLI11 check for a real-valued option: a finite number in [lo, hi]. CLI::Range lets NaN through (it
 // compares), and CLI11 reads "nan" and "inf" as numbers.

@@ -55,7 +55,7 @@ void export_simularium(const Scene& scene, const std::string& output, Simularium
   const Bounds bounds = scene.camera.key.empty() ? animation_bounds(model, 12.5f) : Bounds{};
   const Camera c = scene_camera_at(model, scene, scene.frame_time(o.first_frame), bounds);
   o.camera = SimulariumCamera{c.position, c.position + c.forward * std::max(c.focus_nm, 1.0f), c.up,
-                              c.fov_y_rad * 57.29578f};
+                              glm::degrees(c.fov_y_rad)};
   o.growing_colour = o.gtp_colour = molecule_colour(Subunit::Beta, Nucleotide::Gtp);
   o.shrinking_colour = o.gdp_colour = molecule_colour(Subunit::Beta, Nucleotide::Gdp);
   o.paused_colour = molecule_colour(Subunit::Beta, Nucleotide::None);

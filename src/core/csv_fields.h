@@ -1,5 +1,6 @@
 // The fields of one line of a comma-separated table, as the readers of outside tables see them
-// (dynamics/trace_csv.cpp, dynamics/fit_input.cpp): blanks and a CR around a field do not count, a number
+// (dynamics/trace_csv.cpp, dynamics/fit_input.cpp, fiber/cytosim.cpp; parse_whole also for the command
+// line, apps/tubule/cli_values.h): blanks and a CR around a field do not count, a number
 // is finite and written as C++'s from_chars reads it (a leading '+' allowed).
 #pragma once
 
@@ -26,6 +27,15 @@ inline std::vector<std::string_view> split(std::string_view line) {
     }
   }
   return out;
+}
+
+// Parses all of `s` as a T by from_chars (a leading '+' allowed); false for anything else ("", "1x",
+// "1.5" for an integer, " 1"). A floating T may come out infinite or NaN: parse_number refuses those.
+template <class T>
+bool parse_whole(std::string_view s, T& value) {
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  auto r = std::from_chars(s.data(), s.data() + s.size(), value);
+  return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
 }
 
 inline bool parse_number(std::string_view s, double& x) {

@@ -2,6 +2,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "export/json_text.h"
 
 #include <fmt/format.h>
 
@@ -320,15 +321,6 @@ void add_mesh(GlbBuilder& g, const MoleculeTemplate& t, Lod lod, std::size_t mat
   std::size_t ia = g.accessor(g.view(idx.data(), idx.size() * 4, kElementArrayBuffer), kUint32, idx.size(), "SCALAR");
   g.meshes.push_back(fmt::format(R"({{"name":"{}","primitives":[{{"attributes":{{"POSITION":{},"NORMAL":{}}},"indices":{},"material":{}}}]}})",
                                  name, pa, na, ia, material));
-}
-
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') o.push_back('\\');
-    if (static_cast<unsigned char>(c) >= 0x20) o.push_back(c);
-  }
-  return o;
 }
 
 }  // namespace

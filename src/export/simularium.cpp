@@ -3,6 +3,7 @@
 #include "core/atomic_file.h"
 #include "core/colour.h"
 #include "core/error.h"
+#include "export/json_text.h"
 
 #include <fmt/format.h>
 
@@ -33,8 +34,6 @@ std::vector<std::int64_t> frames_of(const SimulariumOptions& o) {
     out.push_back(f);
   return out;
 }
-
-double frame_time(const Model& model, std::int64_t frame) { return static_cast<double>(frame) / model.scene.scene.fps; }
 
 const std::vector<CapMicrotubule>& microtubules_of(const Model& model) {
   static const std::vector<CapMicrotubule> none;
@@ -147,15 +146,6 @@ void json_list(fmt::memory_buffer& b, const std::vector<T>& v, const char* f) {
   b.push_back(']');
 }
 
-std::string json_string(std::string_view s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
 }  // namespace
 
 std::string SimulariumEstimate::summary() const {
@@ -168,7 +158,7 @@ SimulariumEstimate estimate_simularium(const Model& model, const SimulariumOptio
   const std::vector<std::int64_t> frames = frames_of(o);
   e.frames = static_cast<std::int64_t>(frames.size());
   for (std::int64_t f : frames) {
-    const double t = frame_time(model, f);
+    const double t = model.scene.frame_time(f);
     for (const CapMicrotubule& m : microtubules_of(model)) {
       const double L = tip_nm(m, t);
       if (L <= 0.0) continue;
@@ -181,7 +171,7 @@ SimulariumEstimate estimate_simularium(const Model& model, const SimulariumOptio
   if (!frames.empty() && model.microtubules) {
     Frame fr;
     for (std::int64_t f : {frames.front(), frames[frames.size() / 2], frames.back()}) {
-      evaluate(model, frame_time(model, f), fr, {.defer_assembled = true});
+      evaluate(model, model.scene.frame_time(f), fr, {.defer_assembled = true});
       most = std::max(most, end_dimers(fr, o.tubulin_every).size());
     }
   }
@@ -227,14 +217,14 @@ SimulariumEstimate write_simularium(const std::filesystem::path& path, const Mod
   check_simularium_fits(e, o);
   const std::vector<std::int64_t> frames = frames_of(o);
   const auto& mts = microtubules_of(model);
-  const double t0 = frames.empty() ? 0.0 : frame_time(model, frames.front());
-  const double t1 = frames.empty() ? 0.0 : frame_time(model, frames.back());
+  const double t0 = frames.empty() ? 0.0 : model.scene.frame_time(frames.front());
+  const double t1 = frames.empty() ? 0.0 : model.scene.frame_time(frames.back());
 
   // Pass 1, cheap (the axes and lengths): the bounding box for trajectoryInfo, and the plots.
   Box box;
   std::vector<std::vector<double>> lengths(mts.size());
   for (std::int64_t f : frames) {
-    const double t = frame_time(model, f);
+    const double t = model.scene.frame_time(f);
     for (std::size_t k = 0; k < mts.size(); ++k) {
       const CapMicrotubule& m = mts[k];
       const double L = tip_nm(m, t);
@@ -258,7 +248,7 @@ SimulariumEstimate write_simularium(const std::filesystem::path& path, const Mod
     auto put = [&](std::string_view s) { b.append(s.data(), s.data() + s.size()); };
     // trajectoryInfo (types.ts TrajectoryFileInfoV3).
     const double step =
-        frames.size() > 1 ? frame_time(model, frames[1]) - frame_time(model, frames[0]) : 1.0 / model.scene.scene.fps;
+        frames.size() > 1 ? model.scene.frame_time(frames[1]) - model.scene.frame_time(frames[0]) : 1.0 / model.scene.scene.fps;
     fmt::format_to(
         std::back_inserter(b),
         "{{\"trajectoryInfo\":{{\"version\":3,\"timeUnits\":{{\"magnitude\":1,\"name\":\"s\"}},"
@@ -283,7 +273,7 @@ SimulariumEstimate write_simularium(const std::filesystem::path& path, const Mod
           k ? "," : "", k, kTypeNames[k], hex_colour(colours[k]));
     put("},\"trajectoryTitle\":");
     fmt::format_to(std::back_inserter(b), "{}",
-                   json_string(std::filesystem::path(model.scene.source).filename().string()));
+                   json_quoted(std::filesystem::path(model.scene.source).filename().string()));
     put(",\"modelInfo\":{\"title\":\"tubule\",\"description\":\"Microtubules with molecular detail at their ends "
         "(Klein et al., IEEE TVCG 2020)\"}},");
 
@@ -294,7 +284,7 @@ SimulariumEstimate write_simularium(const std::filesystem::path& path, const Mod
     std::map<DimerKey, std::int64_t> ids;  // dimer identity -> instance id, kept across frames
     Frame fr;
     for (std::size_t fi = 0; fi < frames.size(); ++fi) {
-      const double t = frame_time(model, frames[fi]);
+      const double t = model.scene.frame_time(frames[fi]);
       fmt::format_to(std::back_inserter(b), "{}{{\"frameNumber\":{},\"time\":{:.9g},\"data\":[", fi ? "," : "", fi, t);
       bool first = true;
       auto sep = [&] {
@@ -333,7 +323,7 @@ SimulariumEstimate write_simularium(const std::filesystem::path& path, const Mod
 
     // plotData (types.ts PlotData: scatter traces with mode, histogram traces).
     std::vector<double> times;
-    for (std::int64_t f : frames) times.push_back(frame_time(model, f));
+    for (std::int64_t f : frames) times.push_back(model.scene.frame_time(f));
     put("\"plotData\":{\"version\":1,\"data\":[");
     put("{\"layout\":{\"title\":\"Microtubule length\",\"xaxis\":{\"title\":\"time "
         "(s)\"},\"yaxis\":{\"title\":\"length "

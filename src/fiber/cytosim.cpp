@@ -1,11 +1,11 @@
 #include "fiber/cytosim.h"
 
+#include "core/csv_fields.h"
 #include "core/error.h"
 
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -31,18 +31,9 @@ std::vector<std::string_view> split_words(std::string_view s) {
   return out;
 }
 
-bool parse_real(std::string_view s, double& x) {
-  if (s.empty()) return false;
-  if (s.front() == '+') s.remove_prefix(1);
-  auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
-  return ec == std::errc() && ptr == s.data() + s.size() && std::isfinite(x);
-}
-
-bool parse_int(std::string_view s, std::int64_t& x) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
-  return !s.empty() && ec == std::errc() && ptr == s.data() + s.size();
-}
+// Numbers as the CSV readers take them: all of the word, finite.
+using csv::parse_number;
+using csv::parse_whole;
 
 std::string shown(std::string_view s) {
   constexpr std::size_t kMax = 40;
@@ -126,7 +117,7 @@ CytosimReport parse_cytosim_points(std::string_view text, const std::string& fil
     if (w[0] == "frame") {
       finish_fiber(n);
       std::int64_t number = 0;
-      if (w.size() < 2 || !parse_int(w[1], number))
+      if (w.size() < 2 || !parse_whole(w[1], number))
         err(n, fmt::format("'% frame' needs the frame number, e.g. '% frame 0' (got '{}')", shown(line)));
       if (number < -kMaxFrameNumber || number > kMaxFrameNumber)
         err(n, fmt::format("frame {} is out of range (frame numbers are at most {:g} in size)", number,
@@ -139,7 +130,7 @@ CytosimReport parse_cytosim_points(std::string_view text, const std::string& fil
     } else if (w[0] == "time") {
       double t = 0.0;
       if (!in_frame) err(n, "'% time' outside a frame: it follows '% frame N'");
-      if (w.size() < 2 || !parse_real(w[1], t) || std::abs(t) > 1e9)
+      if (w.size() < 2 || !parse_number(w[1], t) || std::abs(t) > 1e9)
         err(n, fmt::format("'% time' needs a finite time in seconds, e.g. '% time 0.05' (got '{}')", shown(line)));
       CytosimFrame& f = r.frames.back();
       if (r.frames.size() > 1 && r.frames[r.frames.size() - 2].has_time && t <= r.frames[r.frames.size() - 2].time)
@@ -163,7 +154,7 @@ CytosimReport parse_cytosim_points(std::string_view text, const std::string& fil
       std::int64_t id = 0;
       std::string_view rest = c == std::string_view::npos ? std::string_view() : ref.substr(c + 1);
       std::string_view id_text = rest.substr(0, rest.find(':'));
-      if (c == 0 || c == std::string_view::npos || !parse_int(id_text, id))
+      if (c == 0 || c == std::string_view::npos || !parse_whole(id_text, id))
         err(n, fmt::format("'% fiber' needs the fiber's CLASS:ID, e.g. '% fiber f1:0001 0.1' (got '{}')", shown(line)));
       if (std::find(seen_in_frame.begin(), seen_in_frame.end(), id) != seen_in_frame.end())
         err(n, fmt::format("fiber {} appears twice in frame {}", id, r.frames.back().number));
@@ -195,11 +186,11 @@ CytosimReport parse_cytosim_points(std::string_view text, const std::string& fil
                          columns > 0 ? columns : static_cast<int>(want), dims,
                          columns > 0 ? (columns > static_cast<int>(want) ? ", curvature" : "") : " [, curvature]"));
     std::int64_t id = 0;
-    if (!parse_int(w[0], id) || id != current_id)
+    if (!parse_whole(w[0], id) || id != current_id)
       err(n, fmt::format("the vertex row's identity '{}' is not the fiber's, {}", shown(w[0]), current_id));
     double x[4] = {0, 0, 0, 0};
     for (std::size_t k = 1; k < w.size(); ++k) {
-      if (!parse_real(w[k], x[k - 1]))
+      if (!parse_number(w[k], x[k - 1]))
         err(n, fmt::format("column {}: '{}' is not a finite number", k + 1, shown(w[k])));
       if (k <= static_cast<std::size_t>(dims) && std::abs(x[k - 1]) > kMaxCoordinate)
         err(n, fmt::format("column {}: {} is out of range (at most {:g} in size)", k + 1, x[k - 1], kMaxCoordinate));
@@ -236,7 +227,7 @@ void parse_cytosim_ends(std::string_view text, const std::string& file, CytosimR
   auto comment = [&](int n, const std::vector<std::string_view>& w, std::string_view line) {
     if (w[0] == "frame") {
       std::int64_t number = 0;
-      if (w.size() < 2 || !parse_int(w[1], number))
+      if (w.size() < 2 || !parse_whole(w[1], number))
         err(n, fmt::format("'% frame' needs the frame number (got '{}')", shown(line)));
       auto it = frame_of.find(number);
       if (it == frame_of.end())
@@ -261,10 +252,10 @@ void parse_cytosim_ends(std::string_view text, const std::string& file, CytosimR
       err(n, fmt::format("a fiber:end row has {} columns; expected {}", w.size(),
                          columns > 0 ? columns : std::max(identity, state) + 1));
     std::int64_t id = 0, st = 0;
-    if (!parse_int(w[static_cast<std::size_t>(identity)], id))
+    if (!parse_whole(w[static_cast<std::size_t>(identity)], id))
       err(n, fmt::format("column {}: '{}' is not a fiber identity", identity + 1,
                          shown(w[static_cast<std::size_t>(identity)])));
-    if (!parse_int(w[static_cast<std::size_t>(state)], st) || st < 0 || st > 4)
+    if (!parse_whole(w[static_cast<std::size_t>(state)], st) || st < 0 || st > 4)
       err(n, fmt::format("column {}: '{}' is not a Cytosim end state (0 to 4)", state + 1,
                          shown(w[static_cast<std::size_t>(state)])));
     auto it = track_of.find(id);
