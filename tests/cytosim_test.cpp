@@ -215,7 +215,7 @@ TEST(Simularium, TypeColoursAreSrgbEncoded) {
   SimulariumOptions o;  // frame 0 only
   o.growing_colour = Vec3(0.5f);
   const std::filesystem::path path = std::filesystem::temp_directory_path() / "tubule_colours_test.simularium";
-  write_simularium(path, model, o);
+  write_simularium(path, model, o, estimate_simularium(model, o));
   std::ifstream in(path);
   std::stringstream text;
   text << in.rdbuf();

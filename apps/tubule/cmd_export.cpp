@@ -61,8 +61,7 @@ void export_simularium(const Scene& scene, const std::string& output, Simularium
   o.paused_colour = molecule_colour(Subunit::Beta, Nucleotide::None);
   SimulariumEstimate e = estimate_simularium(model, o);
   if (!global.quiet) fmt::print(stderr, "simularium: {}\n", e.summary());
-  check_simularium_fits(e, o);
-  write_simularium(output, model, o);
+  write_simularium(output, model, o, e);
   if (!global.quiet) fmt::print(stderr, "wrote {}\n", output);
 }
 

@@ -211,29 +211,40 @@ void check_simularium_fits(const SimulariumEstimate& e, const SimulariumOptions&
                                e.summary(), static_cast<double>(o.max_bytes) / 1e6, list));
 }
 
-SimulariumEstimate write_simularium(const std::filesystem::path& path, const Model& model, const SimulariumOptions& o) {
+void write_simularium(const std::filesystem::path& path, const Model& model, const SimulariumOptions& o,
+                      const SimulariumEstimate& e) {
   TUBULE_CHECK(o.fiber_step_nm > 0.0);
-  SimulariumEstimate e = estimate_simularium(model, o);
   check_simularium_fits(e, o);
   const std::vector<std::int64_t> frames = frames_of(o);
   const auto& mts = microtubules_of(model);
   const double t0 = frames.empty() ? 0.0 : model.scene.frame_time(frames.front());
   const double t1 = frames.empty() ? 0.0 : model.scene.frame_time(frames.back());
 
-  // Pass 1, cheap (the axes and lengths): the bounding box for trajectoryInfo, and the plots.
+  // Pass 1, cheap (the axes and lengths): the bounding box for trajectoryInfo, the plots, and the axis
+  // points the frames write (those of microtubule k in frame fi from axis_begin[fi * mts + k]; as many
+  // as the estimate counted, within max_bytes).
   Box box;
   std::vector<std::vector<double>> lengths(mts.size());
+  std::vector<DVec3> axes;
+  axes.reserve(e.fiber_points);
+  std::vector<std::size_t> axis_begin;
+  axis_begin.reserve(frames.size() * mts.size() + 1);
   for (std::int64_t f : frames) {
     const double t = model.scene.frame_time(f);
     for (std::size_t k = 0; k < mts.size(); ++k) {
       const CapMicrotubule& m = mts[k];
       const double L = tip_nm(m, t);
       lengths[k].push_back(L / 1000.0);
+      axis_begin.push_back(axes.size());
       if (L <= 0.0) continue;
       const std::size_t n = axis_points(L, o.fiber_step_nm);
-      for (std::size_t i = 0; i < n; ++i) box.add(m.fiber.sample(axis_s(i, n, L, o.fiber_step_nm), t).position_nm);
+      for (std::size_t i = 0; i < n; ++i) {
+        axes.push_back(m.fiber.sample(axis_s(i, n, L, o.fiber_step_nm), t).position_nm);
+        box.add(axes.back());
+      }
     }
   }
+  axis_begin.push_back(axes.size());
   const float radius_nm = mts.empty() ? 12.5f : static_cast<float>(mts.front().lattice.geometry().radius_nm) + 2.0f;
   const double pad = model.microtubules ? model.microtubules->params.free_cloud_length_nm.value + 50.0 : 0.0;
   if (box.lo.x > box.hi.x) box.lo = box.hi = DVec3(0.0);
@@ -292,17 +303,15 @@ SimulariumEstimate write_simularium(const std::filesystem::path& path, const Mod
         first = false;
       };
       for (std::size_t k = 0; k < mts.size(); ++k) {
-        const CapMicrotubule& m = mts[k];
-        const double L = tip_nm(m, t);
-        if (L <= 0.0) continue;
-        const std::size_t n = axis_points(L, o.fiber_step_nm);
-        const DVec3 p0 = m.fiber.sample(0.0, t).position_nm;
+        const std::size_t a = axis_begin[fi * mts.size() + k], n = axis_begin[fi * mts.size() + k + 1] - a;
+        if (n == 0) continue;  // L(t) = 0
+        const DVec3 p0 = axes[a];  // the minus end, arc length 0
         sep();
         fmt::format_to(std::back_inserter(b), "{},{},{},{:.4f},{:.4f},{:.4f},0,0,0,{:.4f},{}", kVisFiber, k,
-                       type_of(m.length.phase(t)), p0.x * kUmPerNm, p0.y * kUmPerNm, p0.z * kUmPerNm,
+                       type_of(mts[k].length.phase(t)), p0.x * kUmPerNm, p0.y * kUmPerNm, p0.z * kUmPerNm,
                        2.0 * radius_nm * kUmPerNm, 3 * n);
         for (std::size_t i = 0; i < n; ++i) {
-          const DVec3 d = (m.fiber.sample(axis_s(i, n, L, o.fiber_step_nm), t).position_nm - p0) * kUmPerNm;
+          const DVec3 d = (axes[a + i] - p0) * kUmPerNm;
           fmt::format_to(std::back_inserter(b), ",{:.4f},{:.4f},{:.4f}", d.x, d.y, d.z);
         }
       }
@@ -366,7 +375,6 @@ SimulariumEstimate write_simularium(const std::filesystem::path& path, const Mod
     put("}]}]}}\n");
     flush();
   });
-  return e;
 }
 
 }  // namespace tubule

@@ -20,7 +20,8 @@
 // "time", so the viewer draws its playhead on it), a histogram of the lengths at the last frame, and
 // the cumulative catastrophes and rescues of all microtubules since the first frame (over time).
 // The file is written atomically; its size is estimated first (estimate_simularium), and a file
-// larger than max_bytes is refused with the subsampling that fits (check_simularium_fits).
+// larger than max_bytes is refused with the subsampling that fits (check_simularium_fits, which
+// write_simularium calls too).
 #pragma once
 
 #include "core/math.h"
@@ -64,8 +65,8 @@ struct SimulariumEstimate {
 SimulariumEstimate estimate_simularium(const Model& model, const SimulariumOptions& options);
 // Throws InputError when the estimate exceeds options.max_bytes, naming the options that fit.
 void check_simularium_fits(const SimulariumEstimate& estimate, const SimulariumOptions& options);
-// Estimates, checks and writes `path` atomically. Returns the estimate.
-SimulariumEstimate write_simularium(const std::filesystem::path& path, const Model& model,
-                                    const SimulariumOptions& options);
+// Checks `estimate` (estimate_simularium of the same model and options) and writes `path` atomically.
+void write_simularium(const std::filesystem::path& path, const Model& model, const SimulariumOptions& options,
+                      const SimulariumEstimate& estimate);
 
 }  // namespace tubule

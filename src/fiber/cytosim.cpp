@@ -43,12 +43,6 @@ std::string shown(std::string_view s) {
   return s.size() > kMax ? out + "..." : out;
 }
 
-// A report's lines, numbered from 1, blank ones skipped: comment(n, words after '%') for comment lines
-// with words, row(n, words, line) for the others.
-// Returns the number of lines.
-template <class C, class R>
-int for_each_line(std::string_view text, C&& comment, R&& row);
-
 std::string read_text(const std::filesystem::path& path, const char* what) {
   std::ifstream in(path, std::ios::binary);
   if (!in)
@@ -72,8 +66,10 @@ bool is_comment(std::string_view line) {
   return false;
 }
 
-bool is_blank(std::string_view line) { return split_words(line).empty(); }
+bool is_blank(std::string_view line) { return line.find_first_not_of(" \t\r") == std::string_view::npos; }
 
+// A report's lines, numbered from 1, blank ones skipped: comment(n, words after '%', line) for comment
+// lines with words, row(n, words, line) for the others. Returns the number of lines.
 template <class C, class R>
 int for_each_line(std::string_view text, C&& comment, R&& row) {
   int n = 0;
