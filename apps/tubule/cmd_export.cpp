@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -81,8 +82,10 @@ void add_export_command(CLI::App& app, GlobalOptions& global) {
     std::size_t max_atoms = 20'000'000;
     std::optional<int> microtubule;
     std::string pfs, rows, select;
-    std::int64_t frame_step = 1, tubulin_every = 1;  // simularium
-    double fiber_step_nm = 100.0, max_mb = 1000.0;
+    // simularium, defaults from SimulariumOptions
+    std::int64_t frame_step = SimulariumOptions{}.frame_step, tubulin_every = SimulariumOptions{}.tubulin_every;
+    double fiber_step_nm = SimulariumOptions{}.fiber_step_nm;
+    double max_mb = static_cast<double>(SimulariumOptions{}.max_bytes) / 1e6;
   };
   auto opts = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand(
@@ -128,22 +131,23 @@ void add_export_command(CLI::App& app, GlobalOptions& global) {
   cmd->add_option("--rows", opts->rows, "csv, pdb, cif: only dimer rows A:B (inclusive, 0 = the minus end)");
   cmd->add_option("--select", opts->select, "csv, pdb, cif: only instances matching these words (as render.highlight: "
                                             "alpha, beta, gtp, gdp, free, cap, assembled, seam, pf N, mt N, row N)");
-  cmd->add_option("--frame-step", opts->frame_step, "simularium: every Nth frame of --frames")
-      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000}));
-  cmd->add_option("--fiber-step", opts->fiber_step_nm, "simularium: spacing of a microtubule's axis points (nm)")
-      ->check(finite_range(1.0, 1e6))
-      ->capture_default_str();
-  cmd->add_option("--tubulin-every", opts->tubulin_every, "simularium: keep one cap or free tubulin dimer in N")
-      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000}));
-  cmd->add_option("--max-mb", opts->max_mb, "simularium: refuse to write a larger file (MB)")
-      ->check(finite_range(0.001, 1e6))
-      ->capture_default_str();
-  cmd->callback([opts, &global] {
+  const std::vector<CLI::Option*> simularium_only = {
+      cmd->add_option("--frame-step", opts->frame_step, "simularium: every Nth frame of --frames")
+          ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000})),
+      cmd->add_option("--fiber-step", opts->fiber_step_nm, "simularium: spacing of a microtubule's axis points (nm)")
+          ->check(finite_range(1.0, 1e6))
+          ->capture_default_str(),
+      cmd->add_option("--tubulin-every", opts->tubulin_every, "simularium: keep one cap or free tubulin dimer in N")
+          ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000})),
+      cmd->add_option("--max-mb", opts->max_mb, "simularium: refuse to write a larger file (MB)")
+          ->check(finite_range(0.001, 1e6))
+          ->capture_default_str()};
+  cmd->callback([opts, simularium_only, &global] {
     check_output_file(opts->output, "-o");
     Scene scene = load_scene(opts->scene, global);
     const bool simularium = opts->format == "simularium";
-    if (!simularium && (opts->frame_step != 1 || opts->tubulin_every != 1 || opts->fiber_step_nm != 100.0 ||
-                        opts->max_mb != 1000.0))
+    if (!simularium && std::any_of(simularium_only.begin(), simularium_only.end(),
+                                   [](const CLI::Option* x) { return x->count() > 0; }))
       throw InputError({}, fmt::format("--frame-step, --fiber-step, --tubulin-every and --max-mb are options of "
                                        "--format simularium (not {})", opts->format));
     if (simularium) {
