@@ -23,8 +23,8 @@ enum AgentType : int { kGrowing = 0, kShrinking = 1, kPaused = 2, kGtp = 3, kGdp
 constexpr const char* kTypeNames[] = {"microtubule#growing", "microtubule#shrinking", "microtubule#paused",
                                       "tubulin#GTP", "tubulin#GDP"};
 // Text per agent in the JSON: 11 header numbers (~46 bytes: "1000,1234,3,0.3693,0.3680,0.1678,0,0,0,0.004,0,")
-// and ~8 bytes per subpoint coordinate ("-0.1276,"); measured on scenes/cytosim-aster.toml: 19,427
-// dimers, 183 fibers with 917 points in 0.93 MB.
+// and ~8 bytes per subpoint coordinate ("-0.1276,"); measured on scenes/cytosim-aster.toml, frames 0:60:
+// 19,427 dimers (46.1 bytes each), 183 fibers (45.8) with 881 axis points (7.5 a coordinate) in 0.93 MB.
 constexpr double kAgentBytes = 46.0, kCoordinateBytes = 8.0;
 constexpr double kDimerRadiusUm = 0.004;  // a dimer is ~8 x 4.6 nm (Nogales 1998)
 
