@@ -1,5 +1,5 @@
-// Colour encodings shared by layers that cannot reach the renderer (render/image.cpp finishes pictures
-// with the same sRGB transfer, table-driven).
+// Colour encodings shared by the renderer (render/image.cpp finishes pictures with this sRGB transfer,
+// table-driven) and the layers that cannot reach it (the Simularium export).
 #pragma once
 
 #include <algorithm>

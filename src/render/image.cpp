@@ -1,5 +1,7 @@
 #include "render/image.h"
 
+#include "core/colour.h"
+
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/parallel.h"
@@ -108,12 +110,8 @@ Vec3 tone_pixel(Vec3 c, ToneMap m) {
 
 namespace {
 
-
-std::uint8_t srgb8_exact(float x) {
-  x = std::clamp(x, 0.0f, 1.0f);
-  float s = x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;
-  return static_cast<std::uint8_t>(std::lround(s * 255.0f));
-}
+// The exact transfer, with its pow (core/colour.h, shared with the exporters).
+constexpr auto srgb8_exact = linear_to_srgb8;
 
 // srgb8_exact without its pow (about 9 % of a preview frame in perf, 2026-12-15): threshold[k] is the
 // smallest float with srgb8_exact(x) >= k, found by bisection over the ordered bit patterns of [0, 1];
