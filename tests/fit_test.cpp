@@ -295,6 +295,25 @@ TEST(Fit, TheSvgShowsTheRunsAndTheSnippetIsASceneTable) {
   EXPECT_NE(snippet.find("95% intervals: growth "), std::string::npos);
 }
 
+TEST(Fit, AnIrregularTraceIsNotSimulatedAtItsShortestInterval) {
+  // Two samples at 0 s and 1 ms, then growth, shrinkage and rescue 10^8 s later: the correction would
+  // simulate 10^8 s of history per copy (at the median interval, 10^11 samples): it is declined, and the
+  // fit answers at once, uncorrected.
+  LengthTrace t;
+  t.points = {{0.0, 1.0}, {0.001, 1.0}};
+  for (int k = 0; k <= 8; ++k) t.points.push_back({1e8 + 10.0 * k, 5.0 + 1.0 * k});  // growth
+  for (int k = 1; k <= 4; ++k) t.points.push_back({1e8 + 80.0 + 10.0 * k, 13.0 - 3.0 * k});  // shrinkage
+  for (int k = 1; k <= 8; ++k) t.points.push_back({1e8 + 120.0 + 10.0 * k, 1.0 + 1.0 * k});  // rescued
+  FitOptions o;
+  o.noise_um = 0.1;
+  FitResult r = fit_instability(t, o);
+  EXPECT_FALSE(r.corrected);
+  EXPECT_TRUE(r.correction_declined);
+  EXPECT_NE(fit_result_text(r).find("not corrected for runs too short to see"), std::string::npos);
+  EXPECT_GT(r.growth_runs, 0);
+  EXPECT_TRUE(std::isfinite(r.catastrophe_per_s.value));
+}
+
 TEST(Fit, TracesThatCannotBeFittedSaySo) {
   LengthTrace grow;
   grow.points = {{0, 0}, {1, 1}, {2, 2}, {3, 3}};

@@ -362,9 +362,13 @@ struct SamplingModel {
   double duration_s = 0.0, interval_s = 0.0, noise_um = 0.0, initial_length_um = 0.0;
 };
 
+// The interval is the typical one, but never shorter than the mean: a simulation holds no more samples
+// than the data (a trace of three points at 0 s, 1 ms and 10^8 s must not be simulated at 1 ms).
 SamplingModel sampling_model(const FittedMicrotubule& mt) {
   if (mt.data.size() < 2) return {};
-  return {mt.data.back().t_s - mt.data.front().t_s, median_interval_s(mt.data), mt.noise_um, mt.data.front().length_um};
+  const double duration = mt.data.back().t_s - mt.data.front().t_s;
+  const double interval = std::max(median_interval_s(mt.data), duration / static_cast<double>(mt.data.size() - 1));
+  return {duration, interval, mt.noise_um, mt.data.front().length_um};
 }
 
 FitResult correct_for_detection(const FitResult& found, const std::vector<SamplingModel>& sampling,
@@ -382,14 +386,25 @@ FitResult correct_for_detection(const FitResult& found, const std::vector<Sampli
   theta[4] = 0.0;
   bool pauses_real = false;
   // Enough simulated histories to see kSimulatedSwitches catastrophes (the correction's own sampling
-  // error is then ~2 %, well inside the intervals), within kMaxSimulatedSamples samples per round.
-  constexpr double kSimulatedSwitches = 3000.0, kMaxSimulatedSamples = 3e6;
+  // error is then ~2 %, well inside the intervals), within kMaxSimulatedSamples samples and
+  // kMaxSimulatedSwitches expected switches (catastrophes, rescues, pauses) per round. A record whose one
+  // copy exceeds that (days of sparse samples at these rates) is left uncorrected.
+  constexpr double kSimulatedSwitches = 3000.0, kMaxSimulatedSamples = 3e6, kMaxSimulatedSwitches = 3e5;
   constexpr std::uint64_t kSeed = 1993;  // fixed: the same data always give the same correction
-  double samples_per_replica = 0.0;
-  for (const SamplingModel& m : sampling) samples_per_replica += m.interval_s > 0 ? m.duration_s / m.interval_s + 1 : 0;
-  if (!(samples_per_replica > 0)) return out;
+  double samples_per_replica = 0.0, switches_per_replica = 0.0;
+  for (const SamplingModel& m : sampling) {
+    samples_per_replica += m.interval_s > 0 ? m.duration_s / m.interval_s + 1 : 0;
+    switches_per_replica += m.duration_s * (target[2] + target[3] + target[4]);
+  }
+  const double budget = samples_per_replica > 0 ? std::min(kMaxSimulatedSamples / samples_per_replica,
+                                                           kMaxSimulatedSwitches / std::max(1.0, switches_per_replica))
+                                                : 0.0;
+  if (!(budget >= 1.0)) {
+    out.correction_declined = true;
+    return out;
+  }
   double want = std::max(4.0, kSimulatedSwitches / std::max<double>(1.0, static_cast<double>(found.catastrophes)));
-  auto replicas = static_cast<std::size_t>(std::ceil(std::clamp(want, 1.0, std::max(1.0, kMaxSimulatedSamples / samples_per_replica))));
+  auto replicas = static_cast<std::size_t>(std::ceil(std::min(want, budget)));
   FitOptions inner = options;
   inner.detection_correction = false;
   for (int round = 0; round < 4; ++round) {
@@ -585,10 +600,10 @@ std::string fit_result_json(const FitResult& r) {
       "  \"time_paused_s\": {:.6g},\n  \"time_unobserved_s\": {:.6g},\n  \"catastrophes\": {},\n  \"rescues\": {},\n"
       "  \"nucleations\": {},\n  \"pauses\": {},\n  \"growth_runs\": {},\n  \"shrink_runs\": {},\n"
       "  \"microtubules\": {},\n  \"samples\": {},\n  \"noise_um\": {:.6g},\n  \"noise_estimated\": {},\n"
-      "  \"corrected\": {},\n  \"pauses_from_noise\": {},\n  \"min_event_um\": {:.6g},\n  \"nucleation_um\": {:.6g},\n  \"pause_um_per_min\": {:.6g}\n}}\n",
+      "  \"corrected\": {},\n  \"correction_declined\": {},\n  \"pauses_from_noise\": {},\n  \"min_event_um\": {:.6g},\n  \"nucleation_um\": {:.6g},\n  \"pause_um_per_min\": {:.6g}\n}}\n",
       r.confidence, r.time_growing_s, r.time_shrinking_s, r.time_paused_s, r.time_unobserved_s, r.catastrophes,
       r.rescues, r.nucleations, r.pauses, r.growth_runs, r.shrink_runs, r.microtubules, r.samples, r.noise_um,
-      r.noise_estimated, r.corrected, r.pauses_from_noise, r.min_event_um, r.nucleation_um, r.pause_um_per_min);
+      r.noise_estimated, r.corrected, r.correction_declined, r.pauses_from_noise, r.min_event_um, r.nucleation_um, r.pause_um_per_min);
   return s;
 }
 
@@ -620,6 +635,9 @@ std::string fit_result_text(const FitResult& r) {
     if (r.pauses > 0) s += fmt::format(", mean {:.3g} s {}", r.pause_mean_s.value, text_interval(r.pause_mean_s.ci, ".3g"));
     s += ")\n";
   }
+  if (r.correction_declined)
+    s += "not corrected for runs too short to see: the record is too long for its sampling to simulate (the "
+         "rates are as the runs found show them)\n";
   if (r.corrected)
     s += fmt::format("corrected for runs too short to see: x {:.3f} growth, x {:.3f} shrink, x {:.3f} catastrophe, "
                      "x {:.3f} rescue\n",

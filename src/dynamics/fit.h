@@ -96,6 +96,7 @@ struct FitResult {
   // all 1 when no correction was made.
   std::array<double, 6> correction{1, 1, 1, 1, 1, 1};
   bool corrected = false;
+  bool correction_declined = false;  // step 3 was asked for, but the record is too long to simulate
   bool pauses_from_noise = false;  // the pauses found are no more than the noise makes: pause_per_s is 0
 };
 
