@@ -200,6 +200,21 @@ TEST(Fiber, MotionDisplacesPerpendicularlySoAStraightFiberBarelyStretches) {
 namespace tubule {
 namespace {
 
+// A path that turns back on itself (100, 200, 100 nm along x; fuzz_cytosim found it in a report): the
+// spline's derivative vanishes at the turn, and the frame there is the last direction, not 0 / 0.
+TEST(FiberSpline, APathThatTurnsBackOnItselfStaysFinite) {
+  Fiber f = Fiber::through_points({{100, 0, 0}, {200, 0, 0}, {100, 0, 0}});
+  for (double s = 0.0; s <= f.length_nm(); s += 10.0) {
+    FiberSample x = f.sample(s);
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_TRUE(std::isfinite(x.position_nm[c])) << s;
+      EXPECT_TRUE(std::isfinite(x.tangent[c])) << s;
+      EXPECT_TRUE(std::isfinite(x.normal[c])) << s;
+    }
+  }
+  EXPECT_NEAR(f.sample(f.length_nm()).position_nm.x, 100.0, 1e-6);
+}
+
 // A fiber that turns back between two keys (a report can say so): halfway, the two keys' tangents cancel.
 // The frame stays finite and unit (the nearer key's), instead of 0 / 0.
 TEST(FiberKeys, AFiberThatTurnsBackBetweenKeysKeepsAFiniteFrame) {

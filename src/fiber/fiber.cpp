@@ -176,13 +176,17 @@ void Fiber::build_table(DVec3 first_normal, bool has_first_normal) {
       if (std::abs(f) < 1e-7) break;
     }
     pos_[i] = e.position(u);
-    tan_d[i] = glm::normalize(e.derivative(u));
+    // Where the path turns back on itself (a cusp: points going 100, 200, 100 nm along a line, which a
+    // report can hold) the derivative vanishes: keep the last direction rather than normalise zero.
+    const DVec3 d = e.derivative(u);
+    const double dd = glm::dot(d, d);
+    tan_d[i] = dd > 1e-18 ? d / std::sqrt(dd) : (i > 0 ? tan_d[i - 1] : glm::normalize(p[1] - p[0]));
     tan_[i] = Vec3(tan_d[i]);
   }
   pos_.front() = p.front();
   pos_.back() = p.back();
   straight_ = p.size() == 2;
-  direction_ = glm::normalize(p.back() - p.front());
+  direction_ = glm::normalize(p.back() - p.front());  // used by straight fibers only, whose ends differ
 
   // Rotation-minimising frames by double reflection (Wang et al. 2008, Algorithm 1): reflect the
   // frame in the bisecting plane of the chord, then in the plane that maps the reflected tangent onto
