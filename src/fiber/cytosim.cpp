@@ -161,7 +161,10 @@ CytosimReport parse_cytosim_points(std::string_view text, const std::string& fil
       if (t.class_name != ref.substr(0, c))
         err(n, fmt::format("fiber {} is of class '{}' here and of class '{}' before", id, shown(ref.substr(0, c)),
                            t.class_name));
-      t.states.push_back({.frame = r.frames.size() - 1, .line = n});
+      CytosimFiberState state;
+      state.frame = r.frames.size() - 1;
+      state.line = n;
+      t.states.push_back(std::move(state));
       current = &t.states.back();
       current_id = id;
     } else if (w[0] == "end") {
